@@ -1,0 +1,117 @@
+// formats/record.h -- writer and reader of a run record (HDF5, layout in schema.h).
+//
+// The writer streams: sample rows are buffered and appended to chunked, compressed,
+// extendible datasets; flush() makes everything so far durable, so the file of a run
+// killed mid-way reads back up to its last flush. The reader checks the schema name and
+// version before anything else.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formats/schema.h"
+
+namespace formats {
+
+// Thrown for every file-level failure (cannot open, wrong schema, missing dataset, truncated).
+struct FormatError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One run parameter, stored as an attribute of /parameters/<section> with its unit.
+struct Parameter {
+  std::string section;  // e.g. "scene", "contact", "shear"
+  std::string key;      // e.g. "phi"
+  std::string value;    // textual value as given/derived ("0.671", "stribeck")
+  std::string unit;     // "1", "m", "Pa", "s", "" for text
+};
+
+// Everything written once when a record is created.
+struct RecordHeader {
+  std::string creator = "shearsim";
+  std::string creator_version;  // code version (git describe)
+  std::string config_text;      // the full resolved configuration (INI) for re-running
+  std::vector<Parameter> parameters;
+  // Time-independent particle data of /particles/all (mobile spheres first, then walls).
+  std::vector<std::int64_t> id;
+  std::vector<std::int32_t> type;   // 1 = small (A), 2 = large (B), 3 = bottom wall, 4 = top wall
+  std::vector<double> radius;       // m
+  std::int64_t n_mobile = 0;
+  double box_x = 0, box_y = 0;      // periodic spans X0, Y0 (m)
+};
+
+// One full snapshot: particles (all spheres, unwrapped positions) and the contact list.
+// Arrays of 3-vectors are flat, row-major (x0 y0 z0 x1 ...).
+struct Snapshot {
+  std::int64_t step = 0;
+  double time = 0;    // s
+  double strain = 0;  // 1
+  std::vector<double> position;  // N*3, m, unwrapped
+  std::vector<double> velocity;  // N*3, m/s
+  std::vector<double> spin;      // N*3, rad/s (angular velocity)
+  // contacts, M of them; i < j index into the particle arrays
+  std::vector<std::int64_t> ci, cj;
+  std::vector<double> delta;     // M, m
+  std::vector<double> f_n;       // M, N, signed normal force magnitude on i along n (>0 repulsive)
+  std::vector<double> f_t;       // M*3, N, tangential force on i
+  std::vector<double> xi;        // M*3, m, tangential spring (history)
+  std::vector<double> e_n;       // M, J
+  std::vector<std::uint8_t> sliding;  // M, 1 if the Coulomb cap was active
+};
+
+class RecordWriter {
+ public:
+  // Creates (truncates) path and writes the header. Throws FormatError.
+  RecordWriter(const std::string& path, const RecordHeader& header);
+  // Reopens an existing record to continue a resumed run: checks the schema, then drops
+  // every sample and snapshot with step > last_step, so that the continued file equals the
+  // file of an uninterrupted run.
+  static std::unique_ptr<RecordWriter> resume(const std::string& path, std::int64_t last_step);
+  ~RecordWriter();  // flushes and closes
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+
+  // One sample row in kObservables order (kObsCount values), `stage` names the protocol stage.
+  void append_sample(std::int64_t step, double time, const double* values, std::int32_t stage);
+  void append_snapshot(const Snapshot& s);
+  void flush();
+
+ private:
+  struct Impl;
+  explicit RecordWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> m_impl;
+};
+
+struct Series {
+  std::vector<std::int64_t> step;
+  std::vector<double> time;
+  std::vector<double> value;
+};
+
+class RecordReader {
+ public:
+  explicit RecordReader(const std::string& path);  // throws FormatError (schema checked first)
+  ~RecordReader();
+  RecordReader(const RecordReader&) = delete;
+  RecordReader& operator=(const RecordReader&) = delete;
+
+  const RecordHeader& header() const;
+  std::size_t n_samples() const;
+  Series observable(const std::string& name) const;  // throws if unknown
+  std::vector<std::int32_t> sample_stage() const;
+  std::size_t n_snapshots() const;
+  std::vector<std::int64_t> snapshot_steps() const;
+  Snapshot snapshot(std::size_t k) const;
+  // Lookup of a parameter ("section", "key"); throws FormatError naming it if absent.
+  const Parameter& parameter(const std::string& section, const std::string& key) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace formats
