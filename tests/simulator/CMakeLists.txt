@@ -4,3 +4,11 @@ add_executable(test_start_file test_start_file.cpp ${CMAKE_SOURCE_DIR}/simulator
 target_include_directories(test_start_file PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(test_start_file PRIVATE GTest::gtest_main GTest::gmock)
 gtest_discover_tests(test_start_file)
+
+# Contact laws, engine and whole runs of the tiny scene.
+foreach(t test_contact test_engine test_run)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()

@@ -1,0 +1,19 @@
+add_library(simcore STATIC
+  engine.cpp
+  neighbour/verlet_list.cpp
+  protocol/scene.cpp
+  protocol/protocol.cpp
+  record/recorder.cpp
+  app/config.cpp
+  app/run.cpp
+  start_file.cpp)
+target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options)
+target_compile_definitions(simcore PUBLIC CODE_VERSION="${CODE_VERSION}")
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(simcore PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+add_executable(shearsim app/main.cpp)
+target_link_libraries(shearsim PRIVATE simcore)
+set_target_properties(shearsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,295 @@
+#include "simulator/app/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <variant>
+
+#include <boost/program_options.hpp>
+
+namespace po = boost::program_options;
+
+namespace sim {
+
+namespace {
+
+using Target = std::variant<double*, std::int64_t*, std::int32_t*, std::uint64_t*, std::string*, bool*>;
+
+struct OptionSpec {
+  const char* name;   // section.key
+  Target target;
+  const char* unit;
+  const char* range;
+  const char* help;
+};
+
+// The one list of options. Defaults are the values already in Config.
+std::vector<OptionSpec> option_table(Config& c) {
+  ContactParams& k = c.contact;
+  return {
+      {"scene.phi", &c.phi, "1", "(0, 0.9)", "packing fraction; Z0 = mobile volume / (X0 Y0 phi)"},
+      {"scene.n_small", &c.n_small, "1", ">= 0", "N_A, spheres of diameter 0.9 d"},
+      {"scene.n_large", &c.n_large, "1", ">= 0", "N_B, spheres of diameter 1.1 d"},
+      {"scene.d", &c.d, "m", "> 0", "wall-sphere diameter, lattice spacing and length unit l"},
+      {"scene.box_x", &c.box_x, "m", "multiple of d, > 2 cut-off", "periodic span X0"},
+      {"scene.box_y", &c.box_y, "m", "multiple of d, > 2 cut-off", "periodic span Y0"},
+      {"scene.mass", &c.mass, "kg", "> 0", "mass of every mobile sphere"},
+      {"contact.model", &k.model, "", "ch | sh | frictionless", "friction law: Coulomb-Hertz, Stribeck-Hertz, none"},
+      {"contact.k_n", &k.k_n, "Pa", "> 0", "K_N, Hertz normal modulus"},
+      {"contact.k_t", &k.k_t, "Pa", "> 0", "K_T, tangential modulus"},
+      {"contact.tau", &k.tau, "s", ">= 0", "normal damping time"},
+      {"contact.mu0", &k.mu0, "1", "> 0", "Coulomb mu0 (ch) or plateau mu(0) (sh)"},
+      {"contact.v_c", &k.v_c, "m/s", "> 0 (sh, unless slipperiness)", "Stribeck threshold speed Vc"},
+      {"contact.slipperiness", &c.slipperiness, "1", ">= 0 (0: use v_c)", "Sl = (d gdot / Vc)^alpha; sets Vc"},
+      {"contact.alpha", &k.alpha, "1", "> 0", "Stribeck exponent"},
+      {"contact.limit_damping", &k.limit_damping, "", "true | false", "clamp attractive normal forces to 0"},
+      {"protocol.seed", &c.seed, "1", "any", "seed of the random placement"},
+      {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]", "packing fraction of the oversized placement box"},
+      {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
+      {"protocol.relax_time", &c.relax_time, "s", ">= 0", "rest at Z0 after compressing"},
+      {"protocol.decorrelate_cycles", &c.decorrelate_cycles, "1", ">= 0", "dilate-shear-compress cycles before the shear"},
+      {"protocol.decorrelate_strain", &c.decorrelate_strain, "1", "> 0", "shear strain of one cycle"},
+      {"protocol.decorrelate_dilation", &c.decorrelate_dilation, "1", "(0, 1)", "relative opening of Z0 in a cycle"},
+      {"protocol.wall_speed", &c.wall_speed, "m/s", "> 0", "U, relative speed of the walls (each moves U/2)"},
+      {"protocol.strain_target", &c.strain_target, "1", ">= 0", "strain of the final shear stage"},
+      {"integration.dt", &c.dt, "s", "> 0, below the stability limit", "time step of the shear stage"},
+      {"integration.dt_prepare", &c.dt_prepare, "s", ">= 0 (0: = dt)", "time step of the preparation stages"},
+      {"neighbour.skin", &c.skin, "m", "> 0", "Verlet skin"},
+      {"limits.max_overlap_ratio", &c.max_overlap_ratio, "1", "(0, 1)", "stop when delta / min(R) exceeds it"},
+      {"output.file", &c.output, "", "path", "HDF5 record"},
+      {"output.sample_every", &c.sample_every, "steps", ">= 0 (0: none)", "interval of the time series"},
+      {"output.snapshot_every", &c.snapshot_every, "steps", ">= 0 (0: none)", "interval of full snapshots"},
+      {"output.checkpoint_every", &c.checkpoint_every, "steps", ">= 0 (0: stage ends only)", "interval of checkpoints"},
+      {"output.checkpoint", &c.checkpoint, "", "path", "checkpoint file (default <file>.ckpt.h5)"},
+      {"output.progress_seconds", &c.progress_seconds, "s", ">= 0 (0: quiet)", "wall time between progress lines"},
+      {"start.file", &c.start_file, "", "path", "start from this packing instead of generating one"},
+      {"start.format", &c.start_format, "", "lammps | extxyz", "format of start.file"},
+      {"start.units", &c.start_units, "", "si | cgs", "unit system of a LAMMPS data file"},
+      {"start.bottom_type", &c.bottom_type, "1", "atom type", "atom type of the bottom-wall spheres"},
+      {"start.top_type", &c.top_type, "1", "atom type", "atom type of the top-wall spheres"},
+      {"run.threads", &c.threads, "1", ">= 1", "OpenMP threads of the force loop (bit-reproducible per count)"},
+  };
+}
+
+std::string to_text(const Target& t) {
+  std::ostringstream s;
+  s.precision(17);
+  std::visit(
+      [&](auto* p) {
+        using T = std::decay_t<decltype(*p)>;
+        if constexpr (std::is_same_v<T, bool>)
+          s << (*p ? "true" : "false");
+        else
+          s << *p;
+      },
+      t);
+  return s.str();
+}
+
+po::options_description describe(std::vector<OptionSpec>& table) {
+  po::options_description desc("Scene options (INI [section] key = value, or --section.key=value)");
+  for (auto& o : table) {
+    std::string h = std::string(o.help) + " [" + (o.unit[0] ? o.unit : "text") + "; " + o.range + "]";
+    std::visit(
+        [&](auto* p) {
+          using T = std::decay_t<decltype(*p)>;
+          if constexpr (std::is_same_v<T, bool>)
+            desc.add_options()(o.name, po::value<bool>(p)->default_value(*p, *p ? "true" : "false"), h.c_str());
+          else
+            desc.add_options()(o.name, po::value<T>(p)->default_value(*p, to_text(o.target)), h.c_str());
+        },
+        o.target);
+  }
+  return desc;
+}
+
+std::string resolved_text(std::vector<OptionSpec>& table) {
+  std::ostringstream s;
+  std::string section;
+  for (auto& o : table) {
+    const std::string name = o.name;
+    const auto dot = name.find('.');
+    const std::string sec = name.substr(0, dot);
+    if (sec != section) {
+      s << (section.empty() ? "" : "\n") << "[" << sec << "]\n";
+      section = sec;
+    }
+    s << name.substr(dot + 1) << " = " << to_text(o.target) << "\n";
+  }
+  return s.str();
+}
+
+void rethrow_po(const std::exception& e) {
+  throw std::invalid_argument(std::string("bad option: ") + e.what());
+}
+
+}  // namespace
+
+Cli parse_command_line(int argc, const char* const* argv) {
+  Cli cli;
+  auto table = option_table(cli.config);
+  po::options_description general("shearsim: sheared soft bidisperse spheres between walls of fixed spheres");
+  std::string config_file;
+  general.add_options()("help,h", "list every option with unit, default and allowed range")(
+      "config", po::value<std::string>(&config_file), "INI file with the scene")(
+      "resume", po::value<std::string>(&cli.resume), "continue the run saved in this checkpoint")(
+      "output", po::value<std::string>(), "HDF5 record (same as --output.file)");
+  po::options_description scene = describe(table);
+  po::options_description all;
+  all.add(general).add(scene);
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, all), vm);
+    if (vm.count("help")) {
+      std::ostringstream s;
+      s << all;
+      cli.help = true;
+      cli.help_text = s.str();
+      return cli;
+    }
+    if (vm.count("config")) {
+      const std::string path = vm["config"].as<std::string>();
+      std::ifstream in(path);
+      if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
+      po::store(po::parse_config_file(in, scene, false), vm);
+    }
+    po::notify(vm);
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    rethrow_po(e);
+  }
+  if (vm.count("output")) cli.config.output = vm["output"].as<std::string>();
+  if (cli.resume.empty()) {
+    validate(cli.config);
+    cli.resolved_ini = resolved_text(table);
+  } else {
+    // Keep the raw command-line overrides; the checkpoint's stored configuration is the base.
+    std::vector<std::string> overrides;
+    for (int a = 1; a < argc; ++a) {
+      const std::string arg = argv[a];
+      if (arg.rfind("--", 0) == 0 && arg.find('.') != std::string::npos && arg.find('=') != std::string::npos)
+        overrides.push_back(arg.substr(2));
+    }
+    if (vm.count("output")) overrides.push_back("output.file=" + vm["output"].as<std::string>());
+    cli.resolved_ini.clear();
+    for (auto& o : overrides) cli.resolved_ini += o + "\n";  // carried to main, which resolves
+  }
+  return cli;
+}
+
+Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved) {
+  Config c;
+  auto table = option_table(c);
+  po::options_description scene = describe(table);
+  po::variables_map vm;
+  try {
+    std::vector<std::string> args;
+    for (const auto& o : overrides) args.push_back("--" + o);
+    po::store(po::command_line_parser(args).options(scene).run(), vm);
+    std::istringstream in(ini);
+    po::store(po::parse_config_file(in, scene, false), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    rethrow_po(e);
+  }
+  validate(c);
+  if (resolved) *resolved = resolved_text(table);
+  return c;
+}
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(8);
+  s << v;
+  return s.str();
+}
+[[noreturn]] void bad(const std::string& option, const std::string& range, const std::string& got) {
+  throw std::invalid_argument(option + " must be " + range + " (got " + got + ")");
+}
+void require(bool ok, const char* option, const char* range, double got) {
+  if (!ok || !std::isfinite(got)) bad(option, range, num(got));
+}
+bool multiple_of(double x, double d) {
+  const double q = x / d;
+  return std::abs(q - std::round(q)) < 1e-9 * std::max(1.0, q) && std::round(q) >= 1;
+}
+}  // namespace
+
+void validate(Config& c) {
+  require(c.d > 0, "scene.d", "> 0 m", c.d);
+  require(c.mass > 0, "scene.mass", "> 0 kg", c.mass);
+  if (c.n_small < 0) bad("scene.n_small", ">= 0", std::to_string(c.n_small));
+  if (c.n_large < 0) bad("scene.n_large", ">= 0", std::to_string(c.n_large));
+  if (c.start_file.empty() && c.n_small + c.n_large < 1)
+    bad("scene.n_small + scene.n_large", ">= 1", std::to_string(c.n_small + c.n_large));
+  require(c.box_x > 0 && multiple_of(c.box_x, c.d), "scene.box_x", "a positive multiple of scene.d (square wall lattice)", c.box_x);
+  require(c.box_y > 0 && multiple_of(c.box_y, c.d), "scene.box_y", "a positive multiple of scene.d (square wall lattice)", c.box_y);
+  require(c.phi > 0 && c.phi < 0.9, "scene.phi", "in (0, 0.9)", c.phi);
+  if (c.contact.model != "ch" && c.contact.model != "sh" && c.contact.model != "frictionless")
+    bad("contact.model", "one of ch, sh, frictionless", "'" + c.contact.model + "'");
+  require(c.contact.k_n > 0, "contact.k_n", "> 0 Pa", c.contact.k_n);
+  require(c.contact.k_t > 0, "contact.k_t", "> 0 Pa", c.contact.k_t);
+  require(c.contact.tau >= 0, "contact.tau", ">= 0 s", c.contact.tau);
+  if (c.contact.model != "frictionless") require(c.contact.mu0 > 0, "contact.mu0", "> 0", c.contact.mu0);
+  require(c.contact.alpha > 0, "contact.alpha", "> 0", c.contact.alpha);
+  require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
+  require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
+  require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
+  require(c.relax_time >= 0, "protocol.relax_time", ">= 0 s", c.relax_time);
+  if (c.decorrelate_cycles < 0) bad("protocol.decorrelate_cycles", ">= 0", std::to_string(c.decorrelate_cycles));
+  require(c.decorrelate_strain > 0, "protocol.decorrelate_strain", "> 0", c.decorrelate_strain);
+  require(c.decorrelate_dilation > 0 && c.decorrelate_dilation < 1, "protocol.decorrelate_dilation", "in (0, 1)",
+          c.decorrelate_dilation);
+  require(c.wall_speed > 0, "protocol.wall_speed", "> 0 m/s", c.wall_speed);
+  require(c.strain_target >= 0, "protocol.strain_target", ">= 0", c.strain_target);
+  require(c.dt > 0, "integration.dt", "> 0 s", c.dt);
+  require(c.dt_prepare >= 0, "integration.dt_prepare", ">= 0 s (0: same as dt)", c.dt_prepare);
+  if (c.dt_prepare == 0) c.dt_prepare = c.dt;
+  require(c.skin > 0, "neighbour.skin", "> 0 m", c.skin);
+  require(c.max_overlap_ratio > 0 && c.max_overlap_ratio < 1, "limits.max_overlap_ratio", "in (0, 1)", c.max_overlap_ratio);
+  if (c.sample_every < 0) bad("output.sample_every", ">= 0 steps", std::to_string(c.sample_every));
+  if (c.snapshot_every < 0) bad("output.snapshot_every", ">= 0 steps", std::to_string(c.snapshot_every));
+  if (c.checkpoint_every < 0) bad("output.checkpoint_every", ">= 0 steps", std::to_string(c.checkpoint_every));
+  require(c.progress_seconds >= 0, "output.progress_seconds", ">= 0 s", c.progress_seconds);
+  if (c.output.empty()) bad("output.file", "a path", "''");
+  if (c.checkpoint.empty()) c.checkpoint = c.output + ".ckpt.h5";
+  if (c.threads < 1) bad("run.threads", ">= 1", std::to_string(c.threads));
+  if (c.start_format != "lammps" && c.start_format != "extxyz") bad("start.format", "lammps or extxyz", "'" + c.start_format + "'");
+  if (c.start_units != "si" && c.start_units != "cgs") bad("start.units", "si or cgs", "'" + c.start_units + "'");
+  if (c.start_file.empty()) {
+    const double pi = 3.14159265358979323846;
+    const double vol = pi / 6.0 * std::pow(c.d, 3) *
+                       (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
+    c.z0 = vol / (c.box_x * c.box_y * c.phi);
+    const double z_min = 2.0 * c.d;  // room for at least one large sphere between the wall planes
+    if (c.z0 < z_min)
+      bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
+    c.shear_rate = c.wall_speed / c.z0;
+  }
+  if (c.contact.model == "sh" && c.start_file.empty()) {
+    if (c.slipperiness > 0)
+      c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
+    require(c.contact.v_c > 0, "contact.v_c", "> 0 m/s for the sh model (or set contact.slipperiness > 0)", c.contact.v_c);
+  }
+}
+
+std::vector<formats::Parameter> parameter_list(const Config& c_in) {
+  Config c = c_in;
+  auto table = option_table(c);
+  std::vector<formats::Parameter> out;
+  for (auto& o : table) {
+    const std::string name = o.name;
+    const auto dot = name.find('.');
+    out.push_back({name.substr(0, dot), name.substr(dot + 1), to_text(o.target), o.unit});
+  }
+  out.push_back({"derived", "z0", num(c.z0), "m"});
+  out.push_back({"derived", "shear_rate", num(c.shear_rate), "1/s"});
+  out.push_back({"derived", "v_c", num(c.contact.v_c), "m/s"});
+  return out;
+}
+
+}  // namespace sim

@@ -1,0 +1,85 @@
+// simulator/app/config.h -- every option of shearsim: name, unit, default, allowed range.
+//
+// Options come from an INI file (sections [scene], [contact], [protocol], [integration],
+// [neighbour], [limits], [output], [start], [run]) and from --section.key=value overrides on
+// the command line, which win. Units are SI throughout. validate() refuses bad values with a
+// message naming the option, the value and the allowed range, before anything runs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formats/record.h"
+#include "simulator/engine.h"
+
+namespace sim {
+
+struct Config {
+  // [scene]
+  double phi = 0.671;          // packing fraction of the mobile spheres in X0 Y0 Z0
+  std::int64_t n_small = 576;  // N_A, diameter 0.9 d
+  std::int64_t n_large = 1091; // N_B, diameter 1.1 d
+  double d = 0.01;             // m, wall-sphere diameter and length unit l
+  double box_x = 0.12;         // m, X0
+  double box_y = 0.08;         // m, Y0
+  double mass = 1e-3;          // kg, every mobile sphere
+  // [contact]
+  ContactParams contact;
+  double slipperiness = 0;     // Sl; if > 0, v_c = d gdot / Sl^(1/alpha)
+  // [protocol]
+  std::uint64_t seed = 1;
+  double phi_init = 0.3;        // packing fraction of the oversized box of the random placement
+  double compress_speed = 0.01; // m/s, top-wall speed while compressing or dilating
+  double relax_time = 0.1;      // s, rest at Z0 after compressing
+  std::int64_t decorrelate_cycles = 0;
+  double decorrelate_strain = 1.0;
+  double decorrelate_dilation = 0.05;  // relative opening of Z0 during a cycle
+  double wall_speed = 1e-3;     // m/s, U (relative wall speed)
+  double strain_target = 30;    // shear strain of the final stage
+  // [integration]
+  double dt = 1e-5;             // s, shear stage
+  double dt_prepare = 0;        // s, preparation stages (0: same as dt)
+  // [neighbour]
+  double skin = 1e-3;           // m
+  // [limits]
+  double max_overlap_ratio = 0.25;
+  // [output]
+  std::string output = "run.h5";
+  std::int64_t sample_every = 1000;      // steps; 0 = no time series
+  std::int64_t snapshot_every = 0;       // steps; 0 = no snapshots
+  std::int64_t checkpoint_every = 0;     // steps; 0 = only at stage ends
+  std::string checkpoint = "";           // path; "" = <output>.ckpt.h5
+  double progress_seconds = 10;          // s of wall time between progress lines; 0 = quiet
+  // [start]
+  std::string start_file = "";           // LAMMPS data or extended XYZ; "" = generate
+  std::string start_format = "lammps";   // lammps | extxyz
+  std::string start_units = "si";        // si | cgs (LAMMPS data only)
+  std::int32_t bottom_type = 3;          // atom type of the bottom-wall spheres in the start file
+  std::int32_t top_type = 4;             // atom type of the top-wall spheres in the start file
+  // [run]
+  std::int32_t threads = 1;              // OpenMP threads of the force loop
+
+  // Derived (filled by validate()).
+  double z0 = 0;         // m
+  double shear_rate = 0; // 1/s
+};
+
+struct Cli {
+  Config config;
+  std::string resolved_ini;   // every option with its value, for the record and checkpoint
+  std::string resume;         // checkpoint to resume from, "" for a new run
+  bool help = false;
+  std::string help_text;
+};
+
+// Parses argv (and the --config file). Throws std::invalid_argument with a clear message.
+Cli parse_command_line(int argc, const char* const* argv);
+// Parses an INI text plus overrides (used when resuming from a checkpoint's stored config).
+Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved);
+// Checks ranges and derives z0 and shear_rate. Throws std::invalid_argument.
+void validate(Config& c);
+// Parameters with units for the record header.
+std::vector<formats::Parameter> parameter_list(const Config& c);
+
+}  // namespace sim

@@ -1,0 +1,38 @@
+// shearsim -- command-line entry: parse, run, report. Exit codes: 0 done, 2 bad input,
+// 3 file error, 4 numerical trouble (the message names the checkpoint to inspect), 1 other.
+#include <cstdio>
+#include <exception>
+
+#include "formats/record.h"
+#include "simulator/app/run.h"
+
+int main(int argc, char** argv) {
+  try {
+    const sim::Cli cli = sim::parse_command_line(argc, argv);
+    if (cli.help) {
+      std::printf("%s\n", cli.help_text.c_str());
+      return 0;
+    }
+    const sim::RunSummary s = sim::run_simulation(cli);
+    const double per_strain = s.strain > 0 ? s.wall_seconds / s.strain : 0.0;
+    std::fprintf(stderr,
+                 "shearsim: %lld steps, strain %.4f, wall time %.1f s (%.1f s per unit strain), "
+                 "%lld neighbour builds, energy residual %.3e; record %s, checkpoint %s\n",
+                 static_cast<long long>(s.steps), s.strain, s.wall_seconds, per_strain,
+                 static_cast<long long>(s.neighbour_builds), s.energy_residual, s.config.output.c_str(),
+                 s.config.checkpoint.c_str());
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "shearsim: %s\n", e.what());
+    return 2;
+  } catch (const formats::FormatError& e) {
+    std::fprintf(stderr, "shearsim: file error: %s\n", e.what());
+    return 3;
+  } catch (const sim::NumericalError& e) {
+    std::fprintf(stderr, "shearsim: numerical trouble: %s\n", e.what());
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shearsim: %s\n", e.what());
+    return 1;
+  }
+}

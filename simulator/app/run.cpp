@@ -1,0 +1,131 @@
+#include "simulator/app/run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "formats/checkpoint.h"
+#include "simulator/protocol/scene.h"
+
+namespace sim {
+
+namespace {
+
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+formats::RecordHeader make_header(const Config& c, const std::string& ini, const Particles& p, const Box& box) {
+  formats::RecordHeader h;
+  h.creator = "shearsim";
+  h.creator_version = CODE_VERSION;
+  h.config_text = ini;
+  h.parameters = parameter_list(c);
+  h.id = p.id;
+  h.type = p.type;
+  h.radius = p.radius;
+  h.n_mobile = static_cast<std::int64_t>(p.n_mobile);
+  h.box_x = box.lx;
+  h.box_y = box.ly;
+  return h;
+}
+
+}  // namespace
+
+RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunSummary summary;
+  Config c;
+  std::string ini;
+  std::unique_ptr<Engine> engine;
+  std::unique_ptr<Recorder> rec;
+  RunState rs;
+  bool generated;
+  Rng rng(0);
+  if (!cli.resume.empty()) {
+    const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
+    c = parse_ini_text(ck.config_text, split_lines(cli.resolved_ini), &ini);
+    generated = c.start_file.empty();
+    if (!generated) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
+    Particles p;
+    Box box;
+    Walls walls;
+    from_checkpoint(ck, p, box, walls);
+    engine = make_engine(std::move(p), box, walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact);
+    engine->n_threads = c.threads;
+    restore_engine(*engine, ck);
+    rng.set_state(ck.rng_state);
+    rs.segment = ck.stage;
+    rs.segment_step = ck.stage_step;
+    rs.strain = ck.strain;
+    rs.audit.unpack(ck.accumulators);
+    std::unique_ptr<formats::RecordWriter> w;
+    if (c.sample_every > 0 || c.snapshot_every > 0) w = formats::RecordWriter::resume(c.output, ck.step);
+    rec = std::make_unique<Recorder>(c, std::move(w));
+  } else {
+    c = cli.config;
+    ini = cli.resolved_ini;
+    generated = c.start_file.empty();
+    rng = Rng(c.seed);
+    Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
+    engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
+                         c.contact);
+    engine->n_threads = c.threads;
+    engine->setup_forces();
+    std::unique_ptr<formats::RecordWriter> w;
+    if (c.sample_every > 0 || c.snapshot_every > 0)
+      w = std::make_unique<formats::RecordWriter>(c.output, make_header(c, ini, engine->p, engine->box));
+    rec = std::make_unique<Recorder>(c, std::move(w));
+    ContactSink sink;
+    if (rec->wants_snapshot(0)) {
+      StepTally t;
+      engine->collect_contacts(sink, t);
+    }
+    rec->after_step(*engine, rs.audit, kStageCompress, 0.0, 0.0, &sink);
+    if (c.progress_seconds > 0)
+      std::fprintf(stderr, "[generate] %zu mobile spheres, %zu wall spheres, Z0 = %.6g m (%.3f d), phi = %.4f, gdot = %.4g 1/s%s\n",
+                   engine->p.n_mobile, engine->p.size() - engine->p.n_mobile, c.z0, c.z0 / c.d, c.phi, c.shear_rate,
+                   c.contact.model == "sh" ? (", Vc = " + std::to_string(c.contact.v_c) + " m/s").c_str() : "");
+  }
+  const std::vector<Segment> segments = plan_segments(c, generated);
+  RunIo io;
+  io.config_text = ini;
+  io.checkpoint_path = c.checkpoint;
+  io.checkpoint_every = c.checkpoint_every;
+  io.progress_seconds = c.progress_seconds;
+  io.rng = &rng;
+  io.stop_after_segment = hooks.stop_after_segment;
+  io.stop_at_step = hooks.stop_at_step;
+  const std::int64_t step0 = engine->step_count;
+  const double strain0 = rs.strain;
+  run_protocol(*engine, segments, rs, *rec, io);
+  rec->flush();
+  summary.steps = engine->step_count - step0;
+  summary.strain = rs.strain - strain0;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.neighbour_builds = engine->list.n_builds();
+  summary.config = c;
+  // Energy residual of the final state.
+  {
+    StepTally t;
+    ContactSink sink;
+    engine->collect_contacts(sink, t);
+    const StepTally keep = engine->tally;
+    engine->tally = t;
+    const Energies en = Recorder::energies(*engine);
+    engine->tally = keep;
+    const Audit& a = rs.audit;
+    const double e = en.e_n + en.e_t + en.e_k - a.e_ref;
+    const double scale = std::max({std::abs(a.work_walls), std::abs(e) + a.diss_damping + a.diss_friction, 1e-300});
+    summary.energy_residual = (a.work_walls - e - a.diss_damping - a.diss_friction) / scale;
+  }
+  return summary;
+}
+
+}  // namespace sim

@@ -1,0 +1,29 @@
+// simulator/app/run.h -- one whole run (new or resumed), as called by main and by the tests.
+#pragma once
+
+#include <functional>
+
+#include "simulator/app/config.h"
+#include "simulator/protocol/protocol.h"
+
+namespace sim {
+
+struct RunSummary {
+  std::int64_t steps = 0;
+  double strain = 0;
+  double wall_seconds = 0;
+  double energy_residual = 0;  // of the last sample, NaN if none
+  std::int64_t neighbour_builds = 0;
+  Config config;
+};
+
+// Where a test may cut a run short (see RunIo).
+struct RunHooks {
+  std::function<bool(const RunState&)> stop_after_segment;
+  std::int64_t stop_at_step = -1;
+};
+
+// Runs (or resumes) the run described by cli.
+RunSummary run_simulation(const Cli& cli, const RunHooks& hooks = {});
+
+}  // namespace sim

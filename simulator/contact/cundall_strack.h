@@ -1,0 +1,63 @@
+// simulator/contact/cundall_strack.h -- Cundall-Strack tangential spring with a friction cap.
+//
+// History xi (m) per contact, zero when the contact forms. One step, in the order of LAMMPS
+// pair gran/hertz/history (SPEC section 2):
+//   1. xi += v_T dt                           accumulate the slip displacement
+//   2. xi -= (xi . n) n                       project onto the current tangent plane (no rescale)
+//   3. F_T = -sqrt(delta R_ij) K_T xi         trial force (N), K_T in Pa
+//   4. if |F_T| > mu |F_N|: F_T and xi scaled by mu |F_N| / |F_T|   (so the spring gives F_T)
+// mu comes from the Friction policy at the slip speed |v_T|. F_N is the whole normal force,
+// damping included. There is no tangential damping (the paper has none).
+// Spring energy E_T = K_T sqrt(delta R_ij) |xi|^2 / 2 (J). Sliding dissipation of a capped step
+// is estimated as the capped force times the slip removed from the spring, mu|F_N| |xi_trial - xi|.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "simulator/contact/friction.h"
+#include "simulator/contact/geometry.h"
+
+namespace sim::contact {
+
+template <class Friction>
+class CundallStrack {
+ public:
+  static constexpr bool active = Friction::active;
+  using friction_type = Friction;
+
+  CundallStrack(double k_t, Friction friction) : m_k_t(k_t), m_friction(friction) {
+    if (!(k_t > 0)) throw std::invalid_argument("contact.k_t must be > 0 Pa (got " + std::to_string(k_t) + ")");
+  }
+  const Friction& friction() const { return m_friction; }
+  double k_t() const { return m_k_t; }
+
+  // Advances the history xi of one contact by dt and fills r.f_t, r.mu, r.sliding, r.e_friction.
+  void update(const Geometry& g, Vec3& xi, double dt, Result& r) const {
+    xi += g.v_t * dt;
+    xi -= xi.dot(g.n) * g.n;
+    const double k = m_k_t * g.sqrt_dr;
+    Vec3 f_t = -k * xi;
+    const double speed = g.v_t.norm();
+    const double mu = m_friction.mu(speed);
+    const double cap = mu * std::abs(r.f_n);
+    const double f_t_mag = f_t.norm();
+    r.mu = mu;
+    if (f_t_mag > cap) {
+      const double scale = cap / f_t_mag;
+      r.sliding = true;
+      r.e_friction = cap * (1.0 - scale) * xi.norm();
+      xi *= scale;
+      f_t *= scale;
+    }
+    r.f_t = f_t;
+  }
+  double energy(const Geometry& g, const Vec3& xi) const { return 0.5 * m_k_t * g.sqrt_dr * xi.squaredNorm(); }
+
+ private:
+  double m_k_t;
+  Friction m_friction;
+};
+
+}  // namespace sim::contact

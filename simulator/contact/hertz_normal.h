@@ -1,0 +1,31 @@
+// simulator/contact/hertz_normal.h -- Hertz elastic normal force and energy.
+//
+//   F_el = K_N sqrt(delta R_ij) delta           (N),  K_N in Pa
+//   E_N  = sqrt(R_ij) K_N delta^2.5 / 2.5       (J)   the paper's elastic energy, App. A
+//   k    = dF_el/ddelta = 1.5 K_N sqrt(R_ij delta)  (N/m), the stiffness for the stability limit
+// Tsai et al., "Two types of quaking", Appendix A; LAMMPS pair gran/hertz/history.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "simulator/contact/geometry.h"
+
+namespace sim::contact {
+
+class HertzNormal {
+ public:
+  static constexpr bool active = true;
+  explicit HertzNormal(double k_n) : m_k_n(k_n) {
+    if (!(k_n > 0)) throw std::invalid_argument("contact.k_n must be > 0 Pa (got " + std::to_string(k_n) + ")");
+  }
+  double k_n() const { return m_k_n; }
+  double force(const Geometry& g) const { return m_k_n * g.sqrt_dr * g.delta; }
+  double energy(const Geometry& g) const { return m_k_n * g.sqrt_dr * g.delta * g.delta / 2.5; }
+  double stiffness(double sqrt_dr) const { return 1.5 * m_k_n * sqrt_dr; }
+
+ private:
+  double m_k_n;
+};
+
+}  // namespace sim::contact

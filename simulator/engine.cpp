@@ -1,0 +1,144 @@
+#include "simulator/engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "simulator/contact/scenes.h"
+#include "simulator/integrate/velocity_verlet.h"
+
+namespace sim {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+template <class Law>
+class EngineImpl final : public Engine {
+ public:
+  EngineImpl(Law law, Particles p, Box box, Walls walls, double dt, double skin, double max_ratio,
+             const ContactParams& cp)
+      : Engine(std::move(p), box, walls, dt, skin, max_ratio, cp), m_law(law) {}
+
+  void setup_forces() override {
+    sync_wall_velocities(p, walls);
+    list.build(p, box);
+    compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, &m_scratch, n_threads);
+    check_step();
+  }
+
+  void step(bool do_tally, ContactSink* sink) override {
+    first_half(p, dt);
+    move_walls(p, walls, dt);
+    if (list.needs_rebuild(p)) list.build(p, box);
+    if (do_tally)
+      compute_forces<true>(m_law, p, list, dt, tally, sink, &m_scratch, n_threads);
+    else
+      compute_forces<false>(m_law, p, list, dt, tally, nullptr, &m_scratch, n_threads);
+    ++step_count;
+    time += dt;
+    check_step();
+    second_half(p, dt);
+  }
+
+  void collect_contacts(ContactSink& sink, StepTally& t) override {
+    // Evaluate on copies so that nothing of the state changes.
+    Particles copy = p;
+    VerletList l = list;
+    compute_forces<true>(m_law, copy, l, 0.0, t, &sink, &m_scratch, n_threads);
+  }
+
+ private:
+  Law m_law;
+  ForceScratch m_scratch;
+};
+
+}  // namespace
+
+Engine::Engine(Particles p_in, Box box_in, Walls walls_in, double dt_in, double skin, double max_ratio,
+               const ContactParams& cp)
+    : p(std::move(p_in)), box(box_in), walls(walls_in), list(skin), contact(cp), dt(dt_in), max_overlap_ratio(max_ratio) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("integration.dt must be > 0 s (got " + fmt(dt) + ")");
+  if (!(max_ratio > 0 && max_ratio < 1))
+    throw std::invalid_argument("limits.max_overlap_ratio must be in (0, 1) (got " + fmt(max_ratio) + ")");
+  std::vector<double> masses;
+  std::set<double> radii;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    radii.insert(p.radius[i]);
+    if (i < p.n_mobile) masses.push_back(p.mass[i]);
+  }
+  std::sort(masses.begin(), masses.end());
+  if (masses.empty()) throw std::invalid_argument("the scene has no mobile spheres");
+  m_m_pair = masses.size() > 1 ? masses[0] * masses[1] / (masses[0] + masses[1]) : masses[0];
+  for (double a : radii)
+    for (double b : radii) {
+      const double delta = max_ratio * std::min(a, b);
+      m_bound_sqrt_dr = std::max(m_bound_sqrt_dr, std::sqrt(a * b / (a + b) * delta));
+    }
+  const double margin = stability_margin(m_bound_sqrt_dr);
+  if (margin > 1.0)
+    throw std::invalid_argument("integration.dt = " + fmt(dt) + " s is past the stability limit " + fmt(dt / margin) +
+                                " s of the stiffest contact allowed by limits.max_overlap_ratio = " + fmt(max_ratio) +
+                                " (K_N = " + fmt(cp.k_n) + " Pa, tau = " + fmt(cp.tau) + " s); choose dt < " +
+                                fmt(dt / margin) + " s");
+}
+
+double Engine::stability_margin(double sqrt_dr) const {
+  const double k = 1.5 * contact.k_n * sqrt_dr;
+  const double c = contact.k_n * contact.tau * sqrt_dr;
+  if (k <= 0) return 0.0;
+  const double omega = std::sqrt(k / m_m_pair);
+  const double z = c / (2.0 * std::sqrt(k * m_m_pair));
+  return dt * omega / (2.0 * (std::sqrt(1.0 + z * z) - z));
+}
+
+void Engine::check_step() const {
+  double sum = 0;
+  for (std::size_t i = 0; i < p.n_mobile; ++i) sum += p.f[i].squaredNorm() + p.t[i].squaredNorm();
+  if (!std::isfinite(sum)) {
+    std::size_t bad = 0;
+    while (bad < p.n_mobile && std::isfinite(p.f[bad].squaredNorm() + p.t[bad].squaredNorm())) ++bad;
+    throw NumericalError("non-finite force or torque on sphere id " + std::to_string(p.id[bad]) + " (index " +
+                         std::to_string(bad) + ") at step " + std::to_string(step_count) + ", position (" +
+                         fmt(p.x[bad].x()) + ", " + fmt(p.x[bad].y()) + ", " + fmt(p.x[bad].z()) + ") m");
+  }
+  if (tally.max_overlap_ratio > max_overlap_ratio)
+    throw NumericalError("overlap bound passed at step " + std::to_string(step_count) + ": spheres id " +
+                         std::to_string(p.id[tally.worst_i]) + " and id " + std::to_string(p.id[tally.worst_j]) +
+                         " overlap by delta/min(R) = " + fmt(tally.max_overlap_ratio) +
+                         " > limits.max_overlap_ratio = " + fmt(max_overlap_ratio));
+  const double margin = stability_margin(tally.max_sqrt_dr);
+  if (margin > 1.0)
+    throw NumericalError("time step past the stability limit at step " + std::to_string(step_count) +
+                         ": margin " + fmt(margin) + " > 1 at the contact of spheres id " +
+                         std::to_string(p.id[tally.worst_i]) + " and id " + std::to_string(p.id[tally.worst_j]));
+}
+
+std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt, double skin, double max_ratio,
+                                    const ContactParams& cp) {
+  using namespace contact;
+  const HertzNormal normal(cp.k_n);
+  const ViscousDamping damping(cp.k_n, cp.tau, cp.limit_damping);
+  if (cp.model == "ch") {
+    CoulombHertz law{normal, damping, CundallStrack<CoulombFriction>(cp.k_t, CoulombFriction(cp.mu0))};
+    return std::make_unique<EngineImpl<CoulombHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
+  }
+  if (cp.model == "sh") {
+    StribeckHertz law{normal, damping,
+                      CundallStrack<StribeckFriction>(cp.k_t, StribeckFriction(cp.mu0, cp.v_c, cp.alpha))};
+    return std::make_unique<EngineImpl<StribeckHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
+  }
+  if (cp.model == "frictionless") {
+    FrictionlessHertz law{normal, damping, CundallStrack<NoFriction>(cp.k_t, NoFriction{})};
+    return std::make_unique<EngineImpl<FrictionlessHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
+  }
+  throw std::invalid_argument("contact.model must be one of ch, sh, frictionless (got '" + cp.model + "')");
+}
+
+}  // namespace sim

@@ -1,0 +1,86 @@
+// simulator/engine.h -- one time step of the whole system, for the contact law of the scene.
+//
+// The engine owns the state (particles, walls, box), the Verlet list and the step counter.
+// The contact law is fixed at construction: make_engine maps contact.model to one of the
+// instantiations listed in contact/scenes.h, so the force loop has no branch on the law.
+// After every force evaluation the engine checks, at O(1) cost per step:
+//   - the explicit stability limit  dt sqrt(k/m_ij) <= 2 (sqrt(1+z^2) - z),
+//     k = 1.5 K_N sqrt(R_ij delta), c = K_N tau sqrt(R_ij delta), z = c / (2 sqrt(k m_ij)),
+//     at the stiffest contact, with m_ij the smallest pair mass (SPEC section 2);
+//   - the overlap bound delta / min(R_i, R_j) <= limits.max_overlap_ratio;
+//   - that the summed force is finite.
+// A violation throws NumericalError naming the step, the spheres and the values.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "simulator/forces.h"
+#include "simulator/neighbour/verlet_list.h"
+#include "simulator/state.h"
+
+namespace sim {
+
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ContactParams {
+  std::string model = "sh";  // "ch", "sh" or "frictionless"
+  double k_n = 1.5e6;        // Pa
+  double k_t = 1.5e6;        // Pa
+  double tau = 1e-3;         // s
+  double mu0 = 1.0;          // CH: mu0; SH: mu(0)
+  double v_c = 0;            // m/s, SH only
+  double alpha = 1.0;        // SH only
+  bool limit_damping = false;
+};
+
+class Engine {
+ public:
+  Engine(Particles p, Box box, Walls walls, double dt, double skin, double max_overlap_ratio,
+         const ContactParams& cp);
+  virtual ~Engine() = default;
+
+  // Force evaluation without advancing histories (start of a run).
+  virtual void setup_forces() = 0;
+  // One velocity-Verlet step; tally fills the per-sample statistics, sink the contacts.
+  virtual void step(bool tally, ContactSink* sink) = 0;
+  // Re-evaluates the contacts of the current state without changing anything (snapshots of
+  // a state whose last step was not tallied).
+  virtual void collect_contacts(ContactSink& sink, StepTally& tally) = 0;
+
+  // Stability margin (< 1 is stable) of a contact with sqrt(R_ij delta) = sqrt_dr.
+  double stability_margin(double sqrt_dr) const;
+  // Largest sqrt(R_ij delta) met by any contact within the overlap bound.
+  double bound_sqrt_dr() const { return m_bound_sqrt_dr; }
+  double smallest_pair_mass() const { return m_m_pair; }
+
+  Particles p;
+  Box box;
+  Walls walls;
+  VerletList list;
+  StepTally tally;
+  ContactParams contact;
+  double dt;
+  double max_overlap_ratio;
+  std::int64_t step_count = 0;
+  double time = 0;
+  // OpenMP threads of the force loop; results are bit-reproducible for a given count.
+  int n_threads = 1;
+
+ protected:
+  void check_step() const;
+
+ private:
+  double m_m_pair = 0;
+  double m_bound_sqrt_dr = 0;
+};
+
+// Validates cp (throws std::invalid_argument naming the option) and builds the engine.
+std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt, double skin,
+                                    double max_overlap_ratio, const ContactParams& cp);
+
+}  // namespace sim

@@ -1,0 +1,229 @@
+// simulator/forces.h -- the force loop: one contact law over the Verlet list.
+//
+// For each listed pair (i asc, j asc) that touches, builds the contact Geometry, lets the law
+// evaluate it, and adds F = F_N n + F_T to i (minus to j) and the torques
+// (-R_i n) x F_T to i and (-R_j n) x F_T to j (SPEC section 2). Non-touching pairs reset their
+// history and add nothing, so sums run over touching pairs in a fixed order. Forces on wall
+// spheres are accumulated too: they are the wall loads. kTally adds the per-sample statistics;
+// a non-null sink receives every contact (snapshot steps only). Plain arrays, no allocation,
+// no virtual calls, no look-ups inside the loop. Optional OpenMP threads (compute_forces).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "simulator/contact/geometry.h"
+#include "simulator/neighbour/verlet_list.h"
+#include "simulator/state.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace sim {
+
+// Statistics of one force evaluation.
+struct StepTally {
+  // every step
+  double e_damping = 0;          // J dissipated by normal damping over this step
+  double e_friction = 0;         // J dissipated by sliding over this step
+  double max_sqrt_dr = 0;        // largest sqrt(delta R_ij), m (stiffness and damping follow)
+  double max_overlap_ratio = 0;  // largest delta / min(R_i, R_j)
+  std::uint32_t worst_i = 0, worst_j = 0;  // pair of the largest overlap ratio
+  std::int64_t n_clamped = 0;    // contacts clamped by limit_damping (every step)
+  // tally steps only
+  std::int64_t n_contacts = 0, n_wall_contacts = 0, n_sliding = 0;
+  double sum_e_n = 0, sum_e_t = 0, sum_mu = 0;
+};
+
+// Every contact of a snapshot step, flat (3-vectors row-major).
+struct ContactSink {
+  std::vector<std::int64_t> i, j;
+  std::vector<double> delta, f_n, f_t, xi, e_n;
+  std::vector<std::uint8_t> sliding;
+  void clear() {
+    i.clear(); j.clear(); delta.clear(); f_n.clear(); f_t.clear(); xi.clear(); e_n.clear(); sliding.clear();
+  }
+};
+
+// Per-thread force buffers of the threaded force loop (kept between steps).
+struct ForceScratch {
+  std::vector<std::vector<Vec3>> f, t;
+  std::vector<StepTally> tally;
+  std::vector<ContactSink> sink;
+};
+
+// The pairs of mobile spheres [i_begin, i_end), adding into f and t (the particles' own arrays,
+// or one thread's buffers). dt_history is the step used for the spring increment: dt in a
+// step, 0 for the set-up evaluation (as LAMMPS's setup leaves histories untouched).
+template <bool kTally, class Law>
+void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt_history, std::size_t i_begin,
+                 std::size_t i_end, Vec3* f, Vec3* t, StepTally& tally, ContactSink* sink) {
+  using contact::Geometry;
+  using contact::Result;
+  const std::size_t n_mob = p.n_mobile;
+  const std::uint32_t* begin = list.m_begin.data();
+  const std::uint32_t* nbr = list.m_j.data();
+  const Vec3* shift = list.m_shift.data();
+  Vec3* xi_all = list.m_xi.data();
+  for (std::size_t i = i_begin; i < i_end; ++i) {
+    const Vec3 xi_pos = p.x[i];
+    const double ri = p.radius[i];
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k) {
+      const std::uint32_t j = nbr[k];
+      const Vec3 d = xi_pos - p.x[j] + shift[k];
+      const double rsum = ri + p.radius[j];
+      const double rsq = d.squaredNorm();
+      if (rsq >= rsum * rsum) {
+        if constexpr (Law::has_history) xi_all[k].setZero();
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double rj = p.radius[j];
+      Geometry g;
+      g.n = d / r;
+      g.delta = rsum - r;
+      g.r_eff = ri * rj / rsum;
+      g.sqrt_dr = std::sqrt(g.delta * g.r_eff);
+      const Vec3 vr = p.v[i] - p.v[j];
+      g.ddelta_dt = -vr.dot(g.n);
+      if constexpr (Law::has_history) {
+        const Vec3 vc = vr - (ri * p.w[i] + rj * p.w[j]).cross(g.n);
+        g.v_t = vc - vc.dot(g.n) * g.n;
+      }
+      Result res;
+      law.evaluate(g, xi_all[k], dt_history, res);
+      const Vec3 fpair = res.f_n * g.n + res.f_t;
+      fi += fpair;
+      f[j] -= fpair;
+      if constexpr (Law::has_history) {
+        const Vec3 tq = -g.n.cross(res.f_t);
+        ti += ri * tq;
+        t[j] += rj * tq;
+      }
+      tally.e_damping += res.p_damping * dt_history;
+      tally.e_friction += res.e_friction;
+      tally.n_clamped += res.clamped;
+      tally.max_sqrt_dr = std::max(tally.max_sqrt_dr, g.sqrt_dr);
+      const double ratio = g.delta / std::min(ri, rj);
+      if (ratio > tally.max_overlap_ratio) {
+        tally.max_overlap_ratio = ratio;
+        tally.worst_i = static_cast<std::uint32_t>(i);
+        tally.worst_j = j;
+      }
+      if constexpr (kTally) {
+        const double e_n = law.normal.energy(g);
+        ++tally.n_contacts;
+        tally.n_wall_contacts += (j >= n_mob);
+        tally.n_sliding += res.sliding;
+        tally.sum_e_n += e_n;
+        tally.sum_mu += res.mu;
+        if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi_all[k]);
+        if (sink) {
+          sink->i.push_back(static_cast<std::int64_t>(i));
+          sink->j.push_back(j);
+          sink->delta.push_back(g.delta);
+          sink->f_n.push_back(res.f_n);
+          sink->e_n.push_back(e_n);
+          sink->sliding.push_back(res.sliding);
+          for (int a = 0; a < 3; ++a) {
+            sink->f_t.push_back(res.f_t[a]);
+            sink->xi.push_back(xi_all[k][a]);
+          }
+        }
+      }
+    }
+    f[i] += fi;
+    t[i] += ti;
+  }
+}
+
+inline void merge_tally(StepTally& into, const StepTally& a) {
+  into.e_damping += a.e_damping;
+  into.e_friction += a.e_friction;
+  into.n_clamped += a.n_clamped;
+  into.max_sqrt_dr = std::max(into.max_sqrt_dr, a.max_sqrt_dr);
+  if (a.max_overlap_ratio > into.max_overlap_ratio) {
+    into.max_overlap_ratio = a.max_overlap_ratio;
+    into.worst_i = a.worst_i;
+    into.worst_j = a.worst_j;
+  }
+  into.n_contacts += a.n_contacts;
+  into.n_wall_contacts += a.n_wall_contacts;
+  into.n_sliding += a.n_sliding;
+  into.sum_e_n += a.sum_e_n;
+  into.sum_e_t += a.sum_e_t;
+  into.sum_mu += a.sum_mu;
+}
+
+// All contact forces. With n_threads > 1 (OpenMP) the mobile spheres are cut into equal index
+// ranges, one per thread, each adding into its own buffers, which are then summed in thread
+// order: the result depends on the thread count but not on the skin, the list or timing.
+template <bool kTally, class Law>
+void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_history, StepTally& tally,
+                    ContactSink* sink, ForceScratch* scratch = nullptr, int n_threads = 1) {
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    p.f[k].setZero();
+    p.t[k].setZero();
+  }
+  tally = StepTally{};
+  if (n_threads <= 1 || scratch == nullptr) {
+    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), tally, sink);
+    return;
+  }
+  const auto nt = static_cast<std::size_t>(n_threads);
+  scratch->f.resize(nt);
+  scratch->t.resize(nt);
+  scratch->tally.assign(nt, StepTally{});
+  scratch->sink.resize(nt);
+#pragma omp parallel num_threads(n_threads)
+  {
+#ifdef _OPENMP
+    const std::size_t th = static_cast<std::size_t>(omp_get_thread_num());
+#else
+    const std::size_t th = 0;
+#endif
+    auto& fb = scratch->f[th];
+    auto& tb = scratch->t[th];
+    fb.assign(n, Vec3::Zero());
+    tb.assign(n, Vec3::Zero());
+    const std::size_t lo = p.n_mobile * th / nt, hi = p.n_mobile * (th + 1) / nt;
+    ContactSink* my_sink = nullptr;
+    if (sink) {
+      scratch->sink[th].clear();
+      my_sink = &scratch->sink[th];
+    }
+    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), scratch->tally[th], my_sink);
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      Vec3 fs = Vec3::Zero(), ts = Vec3::Zero();
+      for (std::size_t u = 0; u < nt; ++u) {
+        fs += scratch->f[u][k];
+        ts += scratch->t[u][k];
+      }
+      p.f[k] = fs;
+      p.t[k] = ts;
+    }
+  }
+  for (std::size_t u = 0; u < nt; ++u) {
+    merge_tally(tally, scratch->tally[u]);
+    if (sink) {
+      const ContactSink& s = scratch->sink[u];
+      sink->i.insert(sink->i.end(), s.i.begin(), s.i.end());
+      sink->j.insert(sink->j.end(), s.j.begin(), s.j.end());
+      sink->delta.insert(sink->delta.end(), s.delta.begin(), s.delta.end());
+      sink->f_n.insert(sink->f_n.end(), s.f_n.begin(), s.f_n.end());
+      sink->f_t.insert(sink->f_t.end(), s.f_t.begin(), s.f_t.end());
+      sink->xi.insert(sink->xi.end(), s.xi.begin(), s.xi.end());
+      sink->e_n.insert(sink->e_n.end(), s.e_n.begin(), s.e_n.end());
+      sink->sliding.insert(sink->sliding.end(), s.sliding.begin(), s.sliding.end());
+    }
+  }
+}
+
+}  // namespace sim

@@ -1,0 +1,154 @@
+#include "simulator/protocol/protocol.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "formats/checkpoint.h"
+
+namespace sim {
+
+const char* stage_name(std::int32_t stage) {
+  switch (stage) {
+    case kStageCompress: return "compress";
+    case kStageRelax: return "relax";
+    case kStageDecorrelate: return "decorrelate";
+    case kStageShear: return "shear";
+    default: return "unknown";
+  }
+}
+
+namespace {
+
+std::int64_t steps_for_strain(double strain, double u, double dt, double z) {
+  // Strain per step is u dt / z; the count is fixed by the configuration alone.
+  return static_cast<std::int64_t>(std::ceil(strain * z / (u * dt) - 1e-9));
+}
+
+std::string duration(double s) {
+  char b[64];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
+  else std::snprintf(b, sizeof b, "%.0fh%02.0fm", std::floor(s / 3600), std::fmod(std::floor(s / 60), 60));
+  return b;
+}
+
+}  // namespace
+
+std::vector<Segment> plan_segments(const Config& c, bool generated) {
+  std::vector<Segment> s;
+  if (generated) {
+    s.push_back({"compress", kStageCompress, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0});
+    if (c.relax_time > 0)
+      s.push_back({"relax", kStageRelax, c.dt_prepare, 0, 0, Segment::End::kSteps, 0,
+                   static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9))});
+  }
+  const double z_open = c.z0 * (1 + c.decorrelate_dilation);
+  for (std::int64_t k = 0; k < c.decorrelate_cycles; ++k) {
+    const std::string n = "decorrelate " + std::to_string(k + 1) + "/" + std::to_string(c.decorrelate_cycles);
+    s.push_back({n + " open", kStageDecorrelate, c.dt_prepare, c.compress_speed, 0, Segment::End::kReachZ, z_open, 0});
+    s.push_back({n + " shear", kStageDecorrelate, c.dt_prepare, 0, c.wall_speed, Segment::End::kSteps, 0,
+                 steps_for_strain(c.decorrelate_strain, c.wall_speed, c.dt_prepare, z_open)});
+    s.push_back({n + " close", kStageDecorrelate, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0});
+  }
+  s.push_back({"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kSteps, 0,
+               steps_for_strain(c.strain_target, c.wall_speed, c.dt, c.z0)});
+  return s;
+}
+
+void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const std::string& path) {
+  formats::write_checkpoint(path, to_checkpoint(e, io.config_text, io.rng ? io.rng->state() : std::string(),
+                                                rs.segment, rs.segment_step, rs.strain, rs.audit));
+}
+
+void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs, Recorder& rec, const RunIo& io) {
+  using clock = std::chrono::steady_clock;
+  ContactSink sink;
+  auto last_report = clock::now();
+  for (; rs.segment < static_cast<std::int32_t>(segments.size()); ++rs.segment, rs.segment_step = 0) {
+    const Segment& seg = segments[static_cast<std::size_t>(rs.segment)];
+    e.dt = seg.dt;
+    e.walls.top_vz = seg.top_vz;
+    e.walls.bottom_vx = -0.5 * seg.wall_u;
+    e.walls.top_vx = 0.5 * seg.wall_u;
+    if (rs.segment_step == 0) rs.audit.segment_strain0 = rs.strain;
+    const auto seg_start = clock::now();
+    const std::int64_t seg_step0 = rs.segment_step;
+    const double z_start = e.walls.top_z;
+    auto done = [&] {
+      return seg.end == Segment::End::kSteps ? rs.segment_step >= seg.n_steps : e.walls.top_z == seg.target_z;
+    };
+    try {
+      while (!done()) {
+        if (seg.end == Segment::End::kReachZ) {
+          // Land exactly on the target: the last step moves only the remaining distance.
+          const double left = seg.target_z - e.walls.top_z;
+          e.walls.top_vz = std::abs(left) <= std::abs(seg.top_vz) * e.dt ? left / e.dt : std::copysign(std::abs(seg.top_vz), left);
+        }
+        const std::int64_t next = e.step_count + 1;
+        const bool tally = rec.wants_tally(next);
+        const bool snap = rec.wants_snapshot(next);
+        if (snap) sink.clear();
+        e.step(tally, snap ? &sink : nullptr);
+        if (seg.end == Segment::End::kReachZ && std::abs(seg.target_z - e.walls.top_z) <= 1e-12 * seg.target_z)
+          set_top_z(e.p, e.walls, seg.target_z);
+        if (seg.wall_u > 0) rs.strain += seg.wall_u * e.dt / e.walls.top_z;
+        ++rs.segment_step;
+        rec.after_step(e, rs.audit, seg.stage, rs.strain, seg.wall_u / e.walls.top_z, snap ? &sink : nullptr);
+        if (io.checkpoint_every > 0 && e.step_count % io.checkpoint_every == 0 && !done()) {
+          rec.flush();
+          save_checkpoint(e, rs, io, io.checkpoint_path);
+          if (e.step_count == io.stop_at_step) return;
+        }
+        if (io.progress_seconds > 0 && (e.step_count & 255) == 0) {
+          const auto now = clock::now();
+          const double since = std::chrono::duration<double>(now - last_report).count();
+          if (since >= io.progress_seconds) {
+            last_report = now;
+            const double el = std::chrono::duration<double>(now - seg_start).count();
+            const double sps = static_cast<double>(rs.segment_step - seg_step0) / std::max(el, 1e-9);
+            double frac;
+            if (seg.end == Segment::End::kSteps)
+              frac = static_cast<double>(rs.segment_step) / static_cast<double>(std::max<std::int64_t>(seg.n_steps, 1));
+            else
+              frac = std::abs(e.walls.top_z - z_start) / std::max(std::abs(seg.target_z - z_start), 1e-300);
+            const double left_steps = seg.end == Segment::End::kSteps
+                                          ? static_cast<double>(seg.n_steps - rs.segment_step)
+                                          : std::abs(seg.target_z - e.walls.top_z) / (std::abs(seg.top_vz) * e.dt);
+            std::fprintf(stderr,
+                         "[%s] %5.1f%%  strain %.4f  z %.5f m  %.0f steps/s  %.3f us/particle-step  segment left %s\n",
+                         seg.name.c_str(), 100 * frac, rs.strain, e.walls.top_z, sps,
+                         1e6 / (sps * static_cast<double>(e.p.n_mobile)), duration(left_steps / sps).c_str());
+          }
+        }
+      }
+    } catch (const NumericalError& err) {
+      rec.flush();
+      std::string where;
+      bool finite = true;
+      for (std::size_t i = 0; i < e.p.n_mobile && finite; ++i)
+        finite = e.p.x[i].allFinite() && e.p.v[i].allFinite() && e.p.w[i].allFinite();
+      if (finite) {
+        const std::string failed = io.checkpoint_path + ".failed.h5";
+        save_checkpoint(e, rs, io, failed);
+        where = "; the state at the failure is in " + failed;
+      }
+      throw NumericalError(std::string(err.what()) + " (stage " + seg.name + "); the record is flushed up to here; the last good checkpoint is " +
+                           io.checkpoint_path + where);
+    }
+    rec.flush();
+    RunState next = rs;
+    ++next.segment;
+    next.segment_step = 0;
+    save_checkpoint(e, next, io, io.checkpoint_path);
+    if (io.progress_seconds > 0)
+      std::fprintf(stderr, "[%s] done at step %lld, strain %.4f, z %.6f m\n", seg.name.c_str(),
+                   static_cast<long long>(e.step_count), rs.strain, e.walls.top_z);
+    if (io.stop_after_segment && io.stop_after_segment(next)) {
+      rs = next;
+      return;
+    }
+  }
+}
+
+}  // namespace sim

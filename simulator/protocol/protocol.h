@@ -1,0 +1,72 @@
+// simulator/protocol/protocol.h -- the stages of a run: compress, relax, decorrelate, shear.
+//
+// A run is a list of segments, each a wall motion held until an end condition:
+//   compress      top wall moves down at compress_speed until z = Z0 (generated scenes)
+//   relax         walls at rest for relax_time
+//   decorrelate   per cycle: open to Z0 (1 + dilation), shear by decorrelate_strain, close to Z0
+//   shear         bottom wall at -U/2, top at +U/2 along x, fixed Z0, until strain_target
+// (SPEC section 3). Strain grows by U dt / Z each shearing step. Segments of fixed length have
+// an integer step count fixed by the configuration, so a resumed run ends on the same step.
+// The protocol drives walls only; it knows no contact law.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "simulator/app/config.h"
+#include "simulator/engine.h"
+#include "simulator/protocol/rng.h"
+#include "simulator/record/recorder.h"
+
+namespace sim {
+
+inline constexpr std::int32_t kStageCompress = 0;
+inline constexpr std::int32_t kStageRelax = 1;
+inline constexpr std::int32_t kStageDecorrelate = 2;
+inline constexpr std::int32_t kStageShear = 3;
+const char* stage_name(std::int32_t stage);
+
+struct Segment {
+  enum class End { kReachZ, kSteps };
+  std::string name;
+  std::int32_t stage = 0;
+  double dt = 0;
+  double top_vz = 0;     // m/s
+  double wall_u = 0;     // m/s, relative wall speed (0: walls at rest in x)
+  End end = End::kSteps;
+  double target_z = 0;   // m, kReachZ
+  std::int64_t n_steps = 0;  // kSteps
+};
+
+std::vector<Segment> plan_segments(const Config& c, bool generated);
+
+// Where a run stands; all of it goes into checkpoints.
+struct RunState {
+  std::int32_t segment = 0;
+  std::int64_t segment_step = 0;
+  double strain = 0;
+  Audit audit;
+};
+
+struct RunIo {
+  std::string config_text;
+  std::string checkpoint_path;
+  std::int64_t checkpoint_every = 0;
+  double progress_seconds = 10;
+  Rng* rng = nullptr;
+  // Test hooks: end the run after a segment's checkpoint when this returns true, or right
+  // after the periodic checkpoint of this step (as if the job had been killed there).
+  std::function<bool(const RunState&)> stop_after_segment;
+  std::int64_t stop_at_step = -1;
+};
+
+// Runs the segments from rs onwards. On NumericalError writes the current state to
+// "<checkpoint>.failed.h5" (if it is finite) and rethrows with the paths in the message.
+void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs, Recorder& rec, const RunIo& io);
+
+// Writes a checkpoint of the current state.
+void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const std::string& path);
+
+}  // namespace sim

@@ -1,0 +1,196 @@
+#include "simulator/protocol/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "simulator/start_file.h"
+
+namespace sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void add_walls(Particles& p, const Config& c, double top_z) {
+  const auto nx = static_cast<std::size_t>(std::llround(c.box_x / c.d));
+  const auto ny = static_cast<std::size_t>(std::llround(c.box_y / c.d));
+  p.n_bottom = p.n_top = nx * ny;
+  for (int wall = 0; wall < 2; ++wall)
+    for (std::size_t iy = 0; iy < ny; ++iy)
+      for (std::size_t ix = 0; ix < nx; ++ix) {
+        const Vec3 ref((static_cast<double>(ix) + 0.5) * c.d, (static_cast<double>(iy) + 0.5) * c.d,
+                       wall == 0 ? 0.0 : top_z);
+        p.id.push_back(static_cast<std::int64_t>(p.id.size()) + 1);
+        p.type.push_back(wall == 0 ? kTypeBottomWall : kTypeTopWall);
+        p.radius.push_back(0.5 * c.d);
+        p.mass.push_back(0.0);
+        p.x.push_back(ref);
+      }
+}
+
+}  // namespace
+
+void finish_particles(Particles& p) {
+  const std::size_t n = p.x.size();
+  p.v.resize(n, Vec3::Zero());
+  p.w.resize(n, Vec3::Zero());
+  p.f.assign(n, Vec3::Zero());
+  p.t.assign(n, Vec3::Zero());
+  p.inv_mass.assign(n, 0.0);
+  p.inv_inertia.assign(n, 0.0);
+  for (std::size_t i = 0; i < p.n_mobile; ++i) {
+    p.inv_mass[i] = 1.0 / p.mass[i];
+    p.inv_inertia[i] = 1.0 / (0.4 * p.mass[i] * p.radius[i] * p.radius[i]);
+  }
+}
+
+Scene generate_scene(const Config& c, Rng& rng) {
+  Scene s;
+  s.box = {c.box_x, c.box_y};
+  const double z_init = c.z0 * c.phi / c.phi_init;
+  Particles& p = s.p;
+  const std::size_t n = static_cast<std::size_t>(c.n_small + c.n_large);
+  p.n_mobile = n;
+  p.x.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool small = i < static_cast<std::size_t>(c.n_small);
+    p.id.push_back(static_cast<std::int64_t>(i) + 1);
+    p.type.push_back(small ? kTypeSmall : kTypeLarge);
+    p.radius.push_back((small ? 0.45 : 0.55) * c.d);
+    p.mass.push_back(c.mass);
+  }
+  // Random sequential addition on a cell grid, large spheres first.
+  const double cell = 1.1 * c.d;
+  const int gx = std::max(1, static_cast<int>(c.box_x / cell)), gy = std::max(1, static_cast<int>(c.box_y / cell));
+  const int gz = std::max(1, static_cast<int>(z_init / cell));
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(gx) * gy * gz);
+  auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
+    cx = std::min(gx - 1, static_cast<int>(x.x() / (c.box_x / gx)));
+    cy = std::min(gy - 1, static_cast<int>(x.y() / (c.box_y / gy)));
+    cz = std::clamp(static_cast<int>(x.z() / (z_init / gz)), 0, gz - 1);
+  };
+  const int max_tries = 100000;
+  for (std::size_t step = 0; step < n; ++step) {
+    const std::size_t i = n - 1 - step;  // large spheres sit at the end
+    const double r = p.radius[i];
+    const double z_lo = 0.5 * c.d + r, z_hi = z_init - 0.5 * c.d - r;
+    bool placed = false;
+    for (int attempt = 0; attempt < max_tries && !placed; ++attempt) {
+      const Vec3 x(rng.uniform() * c.box_x, rng.uniform() * c.box_y, z_lo + rng.uniform() * (z_hi - z_lo));
+      int cx, cy, cz;
+      cell_index(x, cx, cy, cz);
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz) {
+        const int zz = cz + dz;
+        if (zz < 0 || zz >= gz) continue;
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx) {
+            const int xx = (cx + dx + gx) % gx, yy = (cy + dy + gy) % gy;
+            for (std::size_t j : grid[(static_cast<std::size_t>(zz) * gy + yy) * gx + xx]) {
+              Vec3 dd = x - p.x[j];
+              dd.x() -= c.box_x * std::round(dd.x() / c.box_x);
+              dd.y() -= c.box_y * std::round(dd.y() / c.box_y);
+              const double rr = r + p.radius[j];
+              if (dd.squaredNorm() <= rr * rr) {
+                free = false;
+                break;
+              }
+            }
+          }
+      }
+      if (free) {
+        p.x[i] = x;
+        grid[(static_cast<std::size_t>(cz) * gy + cy) * gx + cx].push_back(i);
+        placed = true;
+      }
+    }
+    if (!placed)
+      throw std::invalid_argument("protocol.phi_init = " + std::to_string(c.phi_init) +
+                                  " is too dense for random placement (sphere " + std::to_string(step + 1) + " of " +
+                                  std::to_string(n) + " found no free spot); use a smaller value");
+  }
+  add_walls(p, c, z_init);
+  finish_particles(p);
+  s.walls.top_z = z_init;
+  return s;
+}
+
+Scene scene_from_file(Config& c) {
+  const StartConfig f = c.start_format == "lammps"
+                            ? read_lammps_data(c.start_file, parse_unit_system(c.start_units, "start.units"))
+                            : read_extxyz(c.start_file);
+  Scene s;
+  s.box = {f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]};
+  c.box_x = s.box.lx;
+  c.box_y = s.box.ly;
+  std::vector<std::size_t> mobile, bottom, top;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (f.type[k] == c.bottom_type)
+      bottom.push_back(k);
+    else if (f.type[k] == c.top_type)
+      top.push_back(k);
+    else
+      mobile.push_back(k);
+  }
+  const std::string what = "start.file '" + c.start_file + "'";
+  if (bottom.empty() || top.empty())
+    throw std::invalid_argument(what + " has no spheres of start.bottom_type = " + std::to_string(c.bottom_type) +
+                                " or start.top_type = " + std::to_string(c.top_type) + " (both walls are needed)");
+  if (mobile.empty()) throw std::invalid_argument(what + " has no mobile spheres");
+  const double z_bottom = f.position[3 * bottom[0] + 2], z_top = f.position[3 * top[0] + 2];
+  for (auto k : bottom)
+    if (std::abs(f.position[3 * k + 2] - z_bottom) > 1e-9 * c.d)
+      throw std::invalid_argument(what + ": bottom-wall spheres are not in one plane (z = " +
+                                  std::to_string(f.position[3 * k + 2]) + " vs " + std::to_string(z_bottom) + ")");
+  for (auto k : top)
+    if (std::abs(f.position[3 * k + 2] - z_top) > 1e-9 * c.d)
+      throw std::invalid_argument(what + ": top-wall spheres are not in one plane");
+  if (!(z_top > z_bottom)) throw std::invalid_argument(what + ": top wall must lie above the bottom wall");
+  double d_max = 0;
+  for (auto k : mobile) d_max = std::max(d_max, f.diameter[k]);
+  Particles& p = s.p;
+  p.n_mobile = mobile.size();
+  double volume = 0;
+  auto push = [&](std::size_t k, std::int32_t type, double mass) {
+    p.id.push_back(f.id[k]);
+    p.type.push_back(type);
+    p.radius.push_back(0.5 * f.diameter[k]);
+    p.mass.push_back(mass);
+    p.x.emplace_back(f.position[3 * k], f.position[3 * k + 1], f.position[3 * k + 2] - z_bottom);
+    p.v.emplace_back(f.velocity[3 * k], f.velocity[3 * k + 1], f.velocity[3 * k + 2]);
+    p.w.emplace_back(f.omega[3 * k], f.omega[3 * k + 1], f.omega[3 * k + 2]);
+  };
+  for (auto k : mobile) {
+    const double r = 0.5 * f.diameter[k];
+    const double vol = 4.0 / 3.0 * kPi * r * r * r;
+    if (!(f.density[k] > 0))
+      throw std::invalid_argument(what + ": sphere id " + std::to_string(f.id[k]) + " has density <= 0");
+    volume += vol;
+    push(k, f.diameter[k] < d_max ? kTypeSmall : kTypeLarge, f.density[k] * vol);
+  }
+  p.n_bottom = bottom.size();
+  p.n_top = top.size();
+  for (auto k : bottom) push(k, kTypeBottomWall, 0.0);
+  for (auto k : top) push(k, kTypeTopWall, 0.0);
+  for (std::size_t k = p.n_mobile; k < p.size(); ++k) {
+    p.v[k].setZero();
+    p.w[k].setZero();
+  }
+  finish_particles(p);
+  s.walls.top_z = z_top - z_bottom;
+  c.z0 = s.walls.top_z;
+  c.phi = volume / (c.box_x * c.box_y * c.z0);
+  c.shear_rate = c.wall_speed / c.z0;
+  if (c.contact.model == "sh") {
+    if (c.slipperiness > 0) c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
+    if (!(c.contact.v_c > 0))
+      throw std::invalid_argument("contact.v_c must be > 0 m/s for the sh model (or set contact.slipperiness > 0)");
+  }
+  return s;
+}
+
+}  // namespace sim

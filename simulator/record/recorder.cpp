@@ -1,0 +1,223 @@
+#include "simulator/record/recorder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "simulator/protocol/scene.h"
+
+namespace sim {
+
+std::vector<double> Audit::pack() const {
+  return {work_walls, diss_damping, diss_friction, e_ref, prev_power, max_sqrt_dr, max_overlap, n_clamped,
+          segment_strain0, e_ref_set ? 1.0 : 0.0};
+}
+
+void Audit::unpack(const std::vector<double>& a) {
+  if (a.size() != 10) throw std::runtime_error("checkpoint accumulators: expected 10 values, found " + std::to_string(a.size()));
+  work_walls = a[0];
+  diss_damping = a[1];
+  diss_friction = a[2];
+  e_ref = a[3];
+  prev_power = a[4];
+  max_sqrt_dr = a[5];
+  max_overlap = a[6];
+  n_clamped = a[7];
+  segment_strain0 = a[8];
+  e_ref_set = a[9] != 0.0;
+}
+
+Recorder::Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer)
+    : m_config(c), m_writer(std::move(writer)), m_sample_every(c.sample_every), m_snapshot_every(c.snapshot_every) {
+  // Material density: mobile mass over mobile volume (both sizes carry the same mass).
+  const double pi = 3.14159265358979323846;
+  const double vol = pi / 6.0 * std::pow(c.d, 3) *
+                     (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
+  m_rho_s = vol > 0 ? static_cast<double>(c.n_small + c.n_large) * c.mass / vol : 0.0;
+}
+
+Energies Recorder::energies(const Engine& e) {
+  Energies en;
+  en.e_n = e.tally.sum_e_n;
+  en.e_t = e.tally.sum_e_t;
+  const Particles& p = e.p;
+  for (std::size_t i = 0; i < p.n_mobile; ++i)
+    en.e_k += 0.5 * p.mass[i] * p.v[i].squaredNorm() + 0.5 / p.inv_inertia[i] * p.w[i].squaredNorm();
+  return en;
+}
+
+double Recorder::wall_power(const Engine& e) {
+  double pw = 0;
+  for (std::size_t k = e.p.n_mobile; k < e.p.size(); ++k) pw -= e.p.f[k].dot(e.p.v[k]);
+  return pw;
+}
+
+void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double strain, double shear_rate,
+                          const ContactSink* sink) {
+  const StepTally& t = e.tally;
+  const double power = wall_power(e);
+  if (e.step_count > 0) a.work_walls += 0.5 * e.dt * (a.prev_power + power);
+  a.prev_power = power;
+  a.diss_damping += t.e_damping;
+  a.diss_friction += t.e_friction;
+  a.max_sqrt_dr = std::max(a.max_sqrt_dr, t.max_sqrt_dr);
+  a.max_overlap = std::max(a.max_overlap, t.max_overlap_ratio);
+  a.n_clamped += static_cast<double>(t.n_clamped);
+  const std::int64_t step = e.step_count;
+  if (!m_writer) return;
+  if (wants_sample(step)) {
+    const Particles& p = e.p;
+    const Energies en = energies(e);
+    const double etot = en.e_n + en.e_t + en.e_k;
+    if (!a.e_ref_set) {
+      a.e_ref = etot;
+      a.e_ref_set = true;
+    }
+    const double area = e.box.lx * e.box.ly;
+    const double volume = area * e.walls.top_z;
+    Vec3 fb = Vec3::Zero(), ft = Vec3::Zero();
+    for (std::size_t k = p.n_mobile; k < p.size(); ++k) (p.is_top(k) ? ft : fb) += p.f[k];
+    double row[formats::kObsCount];
+    using namespace formats;
+    row[kStrain] = strain;
+    row[kNC] = static_cast<double>(2 * t.n_contacts - t.n_wall_contacts) / static_cast<double>(p.n_mobile);
+    row[kRhoEE] = en.e_n / volume;
+    row[kRhoET] = en.e_t / volume;
+    row[kRhoK] = en.e_k / volume;
+    row[kNContacts] = static_cast<double>(t.n_contacts);
+    row[kFracSliding] = t.n_contacts ? static_cast<double>(t.n_sliding) / static_cast<double>(t.n_contacts) : 0.0;
+    row[kMeanMu] = t.n_contacts ? t.sum_mu / static_cast<double>(t.n_contacts) : 0.0;
+    row[kBottomFx] = fb.x();
+    row[kBottomFy] = fb.y();
+    row[kBottomFz] = fb.z();
+    row[kTopFx] = ft.x();
+    row[kTopFy] = ft.y();
+    row[kTopFz] = ft.z();
+    row[kShearStress] = (fb.x() - ft.x()) / (2 * area);
+    row[kNormalStress] = (ft.z() - fb.z()) / (2 * area);
+    const double pressure = row[kNormalStress];
+    row[kInertiaNumber] = shear_rate == 0 ? 0.0
+                          : pressure > 0  ? shear_rate * m_config.d / std::sqrt(pressure / m_rho_s)
+                                          : std::numeric_limits<double>::infinity();
+    row[kTopWallZ] = e.walls.top_z;
+    row[kMaxOverlapRatio] = a.max_overlap;
+    row[kMaxStiffness] = 1.5 * e.contact.k_n * a.max_sqrt_dr;
+    row[kMaxDamping] = e.contact.k_n * e.contact.tau * a.max_sqrt_dr;
+    row[kStabilityMargin] = e.stability_margin(a.max_sqrt_dr);
+    row[kNDampingClamped] = a.n_clamped;
+    row[kWorkWalls] = a.work_walls;
+    row[kDissDamping] = a.diss_damping;
+    row[kDissFriction] = a.diss_friction;
+    const double lhs = a.work_walls;
+    const double rhs = (etot - a.e_ref) + a.diss_damping + a.diss_friction;
+    const double scale = std::max({std::abs(lhs), std::abs(etot - a.e_ref) + a.diss_damping + a.diss_friction, 1e-300});
+    row[kEnergyResidual] = (lhs - rhs) / scale;
+    m_writer->append_sample(step, e.time, row, stage);
+    a.max_sqrt_dr = a.max_overlap = a.n_clamped = 0;
+  }
+  if (wants_snapshot(step) && sink) {
+    formats::Snapshot s;
+    const Particles& p = e.p;
+    s.step = step;
+    s.time = e.time;
+    s.strain = strain;
+    s.position.reserve(3 * p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      for (int d = 0; d < 3; ++d) {
+        s.position.push_back(p.x[k][d]);
+        s.velocity.push_back(p.v[k][d]);
+        s.spin.push_back(p.w[k][d]);
+      }
+    s.ci = sink->i;
+    s.cj = sink->j;
+    s.delta = sink->delta;
+    s.f_n = sink->f_n;
+    s.f_t = sink->f_t;
+    s.xi = sink->xi;
+    s.e_n = sink->e_n;
+    s.sliding = sink->sliding;
+    m_writer->append_snapshot(s);
+  }
+}
+
+void Recorder::flush() {
+  if (m_writer) m_writer->flush();
+}
+
+formats::CheckpointData to_checkpoint(const Engine& e, const std::string& config_text, const std::string& rng_state,
+                                      std::int32_t segment, std::int64_t segment_step, double strain, const Audit& a) {
+  formats::CheckpointData c;
+  c.creator_version = CODE_VERSION;
+  c.config_text = config_text;
+  c.rng_state = rng_state;
+  c.step = e.step_count;
+  c.time = e.time;
+  c.stage = segment;
+  c.stage_step = segment_step;
+  const Particles& p = e.p;
+  c.n_mobile = static_cast<std::int64_t>(p.n_mobile);
+  c.bottom_x_offset = e.walls.bottom_x;
+  c.top_x_offset = e.walls.top_x;
+  c.top_z = e.walls.top_z;
+  c.strain = strain;
+  c.accumulators = a.pack();
+  c.id = p.id;
+  c.type = p.type;
+  c.radius = p.radius;
+  c.mass = p.mass;
+  auto flat = [&](const std::vector<Vec3>& v, std::vector<double>& out) {
+    out.resize(3 * v.size());
+    for (std::size_t k = 0; k < v.size(); ++k)
+      for (int d = 0; d < 3; ++d) out[3 * k + d] = v[k][d];
+  };
+  flat(p.x, c.position);
+  flat(p.v, c.velocity);
+  flat(p.w, c.spin);
+  flat(p.f, c.force);
+  flat(p.t, c.torque);
+  const VerletList& l = e.list;
+  for (std::size_t i = 0; i + 1 < l.m_begin.size(); ++i)
+    for (std::uint32_t k = l.m_begin[i]; k < l.m_begin[i + 1]; ++k)
+      if (!l.m_xi[k].isZero(0.0)) {
+        c.hist_i.push_back(static_cast<std::int64_t>(i));
+        c.hist_j.push_back(l.m_j[k]);
+        for (int d = 0; d < 3; ++d) c.hist_xi.push_back(l.m_xi[k][d]);
+      }
+  c.box_x = e.box.lx;
+  c.box_y = e.box.ly;
+  return c;
+}
+
+void from_checkpoint(const formats::CheckpointData& c, Particles& p, Box& box, Walls& w) {
+  const std::size_t n = c.id.size();
+  p = Particles{};
+  p.n_mobile = static_cast<std::size_t>(c.n_mobile);
+  p.id = c.id;
+  p.type = c.type;
+  p.radius = c.radius;
+  p.mass = c.mass;
+  auto unflat = [&](const std::vector<double>& in, std::vector<Vec3>& out) {
+    out.resize(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = Vec3(in[3 * k], in[3 * k + 1], in[3 * k + 2]);
+  };
+  unflat(c.position, p.x);
+  unflat(c.velocity, p.v);
+  unflat(c.spin, p.w);
+  for (std::size_t k = p.n_mobile; k < n; ++k) (c.type[k] == kTypeTopWall ? p.n_top : p.n_bottom)++;
+  w.bottom_x = c.bottom_x_offset;
+  w.top_x = c.top_x_offset;
+  w.top_z = c.top_z;
+  finish_particles(p);
+  unflat(c.force, p.f);
+  unflat(c.torque, p.t);
+  box = {c.box_x, c.box_y};
+}
+
+void restore_engine(Engine& e, const formats::CheckpointData& c) {
+  e.step_count = c.step;
+  e.time = c.time;
+  e.list.build(e.p, e.box);
+  e.list.set_histories(c.hist_i, c.hist_j, c.hist_xi);
+}
+
+}  // namespace sim

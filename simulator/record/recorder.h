@@ -1,0 +1,75 @@
+// simulator/record/recorder.h -- what is written and when: samples, snapshots, checkpoints.
+//
+// Every step the recorder integrates the energy audit (SPEC section 6):
+//   W   += dt (P_n + P_{n+1}) / 2,  P = sum over wall spheres of (-F_on_wall) . v_wall
+//   D_d += sum over contacts of (F_N - F_el) ddelta/dt dt        (normal damping)
+//   D_f += sum over sliding contacts of mu|F_N| |xi_trial - xi|  (friction)
+// and keeps running maxima for the stability columns. On sample steps it writes one row of
+// formats::kObservables, with residual = (W - (E - E_ref) - D_d - D_f) / scale, E the elastic
+// (normal + tangential spring) plus kinetic energy. It calls formats/, never HDF5.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "formats/checkpoint.h"
+#include "formats/record.h"
+#include "simulator/app/config.h"
+#include "simulator/engine.h"
+
+namespace sim {
+
+// Run-integrated quantities that a checkpoint must carry (stored in CheckpointData::accumulators).
+struct Audit {
+  double work_walls = 0;
+  double diss_damping = 0;
+  double diss_friction = 0;
+  double e_ref = 0;          // elastic + kinetic energy when the record started
+  double prev_power = 0;     // wall power of the previous step (trapezoid rule)
+  double max_sqrt_dr = 0;    // running maxima since the previous sample
+  double max_overlap = 0;
+  double n_clamped = 0;
+  double segment_strain0 = 0;
+  bool e_ref_set = false;
+
+  std::vector<double> pack() const;
+  void unpack(const std::vector<double>& a);
+};
+
+struct Energies {
+  double e_n = 0, e_t = 0, e_k = 0;
+};
+
+class Recorder {
+ public:
+  Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer);
+
+  bool wants_tally(std::int64_t step) const { return wants_sample(step) || wants_snapshot(step); }
+  bool wants_sample(std::int64_t step) const { return m_sample_every > 0 && step % m_sample_every == 0; }
+  bool wants_snapshot(std::int64_t step) const { return m_snapshot_every > 0 && step % m_snapshot_every == 0; }
+
+  // After each engine step (or the set-up evaluation): integrates the audit and writes what is due.
+  void after_step(const Engine& e, Audit& audit, std::int32_t stage, double strain, double shear_rate,
+                  const ContactSink* sink);
+  void flush();
+  formats::RecordWriter* writer() { return m_writer.get(); }
+
+  static Energies energies(const Engine& e);
+  static double wall_power(const Engine& e);
+
+ private:
+  Config m_config;
+  std::unique_ptr<formats::RecordWriter> m_writer;
+  std::int64_t m_sample_every, m_snapshot_every;
+  double m_rho_s;
+};
+
+// Full-state conversion for checkpoints.
+formats::CheckpointData to_checkpoint(const Engine& e, const std::string& config_text, const std::string& rng_state,
+                                      std::int32_t segment, std::int64_t segment_step, double strain, const Audit& a);
+// Rebuilds particles and walls; the engine must then be made from them and restore_histories called.
+void from_checkpoint(const formats::CheckpointData& c, Particles& p, Box& box, Walls& w);
+void restore_engine(Engine& e, const formats::CheckpointData& c);
+
+}  // namespace sim

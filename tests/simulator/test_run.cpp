@@ -1,0 +1,229 @@
+// Whole runs of the tiny scene: plausible observables, determinism, skin independence,
+// restart equivalence, momentum balance with the walls, output switches and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "formats/checkpoint.h"
+#include "formats/record.h"
+#include "simulator/app/run.h"
+#include "simulator/integrate/velocity_verlet.h"
+#include "simulator/protocol/scene.h"
+
+using namespace sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTiny = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("shearsim_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+Cli tiny_cli(const std::string& name, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"shearsim", "--config", kTiny, "--output.file=" + scratch(name + ".h5").string(),
+                                   "--output.checkpoint=" + scratch(name + ".ckpt.h5").string()};
+  for (auto& e : extra) args.push_back("--" + e);
+  std::vector<const char*> argv;
+  for (auto& a : args) argv.push_back(a.c_str());
+  return parse_command_line(static_cast<int>(argv.size()), argv.data());
+}
+
+Cli resume_cli(const std::string& ckpt) {
+  std::vector<std::string> args = {"shearsim", "--resume", ckpt};
+  std::vector<const char*> argv;
+  for (auto& a : args) argv.push_back(a.c_str());
+  return parse_command_line(static_cast<int>(argv.size()), argv.data());
+}
+
+formats::CheckpointData final_state(const std::string& name) {
+  return formats::read_checkpoint(scratch(name + ".ckpt.h5").string());
+}
+
+void expect_same_state(const formats::CheckpointData& a, const formats::CheckpointData& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.strain, b.strain);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.spin, b.spin);
+  EXPECT_EQ(a.hist_i, b.hist_i);
+  EXPECT_EQ(a.hist_xi, b.hist_xi);
+  EXPECT_EQ(a.accumulators, b.accumulators);
+}
+
+}  // namespace
+
+TEST(TinyScene, ShearsWithFinitePlausibleObservables) {
+  run_simulation(tiny_cli("plain"));
+  formats::RecordReader r(scratch("plain.h5").string());
+  const auto stage = r.sample_stage();
+  const auto nc = r.observable("n_C"), rho = r.observable("rho_EE"), p = r.observable("normal_stress");
+  const auto inertia = r.observable("inertia_number"), margin = r.observable("stability_margin");
+  ASSERT_EQ(stage.size(), nc.value.size());
+  std::size_t n_shear = 0;
+  for (std::size_t k = 0; k < stage.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(nc.value[k]));
+    ASSERT_TRUE(std::isfinite(rho.value[k]));
+    EXPECT_LT(margin.value[k], 1.0);
+    if (stage[k] != kStageShear) continue;
+    ++n_shear;
+    EXPECT_GT(nc.value[k], 2.0);   // a packed, sheared bidisperse packing: a few contacts each
+    EXPECT_LT(nc.value[k], 10.0);
+    EXPECT_GT(rho.value[k], 0.0);
+    EXPECT_LT(rho.value[k], 1e4);  // Pa; overlaps of order 1e-3 d give ~1 Pa
+    EXPECT_GT(p.value[k], 0.0);
+    EXPECT_LT(inertia.value[k], 1e-1);
+  }
+  EXPECT_GT(n_shear, 50u);
+  // Snapshots: the Coulomb cap holds at every contact (mu <= mu(0) = 1 for Stribeck).
+  ASSERT_GT(r.n_snapshots(), 1u);
+  const formats::Snapshot s = r.snapshot(r.n_snapshots() - 1);
+  ASSERT_GT(s.ci.size(), 0u);
+  for (std::size_t k = 0; k < s.ci.size(); ++k) {
+    const double ft = std::sqrt(s.f_t[3 * k] * s.f_t[3 * k] + s.f_t[3 * k + 1] * s.f_t[3 * k + 1] +
+                                s.f_t[3 * k + 2] * s.f_t[3 * k + 2]);
+    EXPECT_LE(ft, std::abs(s.f_n[k]) * (1 + 1e-12));
+    EXPECT_GT(s.delta[k], 0.0);
+    EXPECT_LT(s.ci[k], s.cj[k]);
+  }
+}
+
+TEST(TinyScene, SameSeedSameBitsOtherSeedOtherBits) {
+  run_simulation(tiny_cli("det_a", {"protocol.strain_target=0.01"}));
+  run_simulation(tiny_cli("det_b", {"protocol.strain_target=0.01"}));
+  run_simulation(tiny_cli("det_c", {"protocol.strain_target=0.01", "protocol.seed=8"}));
+  expect_same_state(final_state("det_a"), final_state("det_b"));
+  EXPECT_NE(final_state("det_a").position, final_state("det_c").position);
+}
+
+TEST(TinyScene, TrajectoryDoesNotDependOnTheSkin) {
+  const auto a = run_simulation(tiny_cli("skin_a", {"protocol.strain_target=0.01", "neighbour.skin=0.0005"}));
+  const auto b = run_simulation(tiny_cli("skin_b", {"protocol.strain_target=0.01", "neighbour.skin=0.003"}));
+  EXPECT_GT(a.neighbour_builds, b.neighbour_builds);
+  expect_same_state(final_state("skin_a"), final_state("skin_b"));
+}
+
+TEST(TinyScene, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  const std::vector<std::string> opts = {"protocol.strain_target=0.02", "output.checkpoint_every=5000"};
+  run_simulation(tiny_cli("straight", opts));
+  // cut 1: at the end of the compression stage; cut 2: in the middle of the shear stage
+  RunHooks h1;
+  h1.stop_after_segment = [](const RunState& rs) { return rs.segment == 1; };
+  run_simulation(tiny_cli("cut", opts), h1);
+  const std::int64_t mid = final_state("straight").step - 5000 * 1;  // a periodic checkpoint inside the shear
+  RunHooks h2;
+  h2.stop_at_step = (mid / 5000) * 5000;
+  run_simulation(resume_cli(scratch("cut.ckpt.h5").string()), h2);
+  EXPECT_EQ(formats::read_checkpoint(scratch("cut.ckpt.h5").string()).step, h2.stop_at_step);
+  run_simulation(resume_cli(scratch("cut.ckpt.h5").string()));
+  expect_same_state(final_state("straight"), final_state("cut"));
+  formats::RecordReader ra(scratch("straight.h5").string()), rb(scratch("cut.h5").string());
+  ASSERT_EQ(ra.n_samples(), rb.n_samples());
+  for (const auto& spec : formats::kObservables) {
+    const auto sa = ra.observable(spec.name), sb = rb.observable(spec.name);
+    EXPECT_EQ(sa.step, sb.step) << spec.name;
+    EXPECT_EQ(sa.value, sb.value) << spec.name;
+  }
+  ASSERT_EQ(ra.n_snapshots(), rb.n_snapshots());
+  const auto x = ra.snapshot(ra.n_snapshots() - 1), y = rb.snapshot(rb.n_snapshots() - 1);
+  EXPECT_EQ(x.position, y.position);
+  EXPECT_EQ(x.f_t, y.f_t);
+}
+
+TEST(TinyScene, ForcesBalanceAndMomentumFollowsTheWallForces) {
+  Cli cli = tiny_cli("momentum");
+  Config c = cli.config;
+  Rng rng(c.seed);
+  Scene s = generate_scene(c, rng);
+  auto e = make_engine(std::move(s.p), s.box, s.walls, c.dt, c.skin, c.max_overlap_ratio, c.contact);
+  e->walls.top_vz = -0.2;  // squeeze fast so that many contacts and wall contacts form
+  e->setup_forces();
+  auto momentum = [&] {
+    Vec3 m = Vec3::Zero();
+    for (std::size_t i = 0; i < e->p.n_mobile; ++i) m += e->p.mass[i] * e->p.v[i];
+    return m;
+  };
+  auto mobile_force = [&] {
+    Vec3 f = Vec3::Zero();
+    for (std::size_t i = 0; i < e->p.n_mobile; ++i) f += e->p.f[i];
+    return f;
+  };
+  const Vec3 m0 = momentum();
+  Vec3 impulse = Vec3::Zero();
+  Vec3 f_prev = mobile_force();
+  std::int64_t wall_contacts = 0;
+  for (int k = 0; k < 6000; ++k) {
+    e->step(true, nullptr);
+    wall_contacts += e->tally.n_wall_contacts;
+    Vec3 total = Vec3::Zero();
+    double scale = 0;
+    for (std::size_t i = 0; i < e->p.size(); ++i) {
+      total += e->p.f[i];
+      scale += e->p.f[i].norm();
+    }
+    ASSERT_LE(total.norm(), 1e-12 * scale + 1e-300);  // Newton's third law with the walls
+    const Vec3 f_now = mobile_force();
+    impulse += 0.5 * e->dt * (f_prev + f_now);         // velocity Verlet's momentum update
+    f_prev = f_now;
+  }
+  ASSERT_GT(wall_contacts, 0);
+  // the mobile spheres' momentum changed by exactly the impulse of the forces (walls' included)
+  EXPECT_LE((momentum() - m0 - impulse).norm(), 1e-10 * (impulse.norm() + 1e-12));
+}
+
+TEST(TinyScene, FrictionlessKeepsNoHistoryAndSnapshotsOffWritesNone) {
+  run_simulation(tiny_cli("nofric", {"contact.model=frictionless", "protocol.strain_target=0.01",
+                                     "output.snapshot_every=0"}));
+  EXPECT_TRUE(final_state("nofric").hist_i.empty());
+  formats::RecordReader r(scratch("nofric.h5").string());
+  EXPECT_EQ(r.n_snapshots(), 0u);
+  EXPECT_GT(r.n_samples(), 0u);
+  run_simulation(tiny_cli("ch", {"contact.model=ch", "protocol.strain_target=0.01"}));
+  EXPECT_FALSE(final_state("ch").hist_i.empty());
+  // no time series and no snapshots: no record at all
+  run_simulation(tiny_cli("silent", {"protocol.strain_target=0.01", "output.sample_every=0",
+                                     "output.snapshot_every=0"}));
+  EXPECT_FALSE(fs::exists(scratch("silent.h5")));
+}
+
+TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
+  auto message = [](std::vector<std::string> extra) -> std::string {
+    try {
+      tiny_cli("bad", std::move(extra));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message({"scene.phi=1.2"}), "scene.phi must be in (0, 0.9) (got 1.2)");
+  EXPECT_NE(message({"contact.k_n=-5"}).find("contact.k_n must be > 0 Pa (got -5)"), std::string::npos);
+  EXPECT_NE(message({"scene.mass=0"}).find("scene.mass"), std::string::npos);
+  EXPECT_NE(message({"scene.box_x=0.065"}).find("multiple of scene.d"), std::string::npos);
+  EXPECT_NE(message({"contact.model=hooke"}).find("contact.model"), std::string::npos);
+  EXPECT_NE(message({"scene.no_such_key=1"}).find("no_such_key"), std::string::npos);
+  EXPECT_NE(message({"contact.model=sh", "contact.slipperiness=0", "contact.v_c=0"}).find("contact.v_c"),
+            std::string::npos);
+  // unknown key inside the INI file
+  const fs::path ini = scratch("unknown.ini");
+  std::ofstream(ini) << "[scene]\nphi = 0.6\nsizes = 3\n";
+  std::vector<const char*> argv = {"shearsim", "--config", ini.c_str()};
+  EXPECT_THROW(parse_command_line(3, argv.data()), std::invalid_argument);
+  // dt past the stability limit is refused before anything runs
+  Cli cli = tiny_cli("dt", {"integration.dt=0.01", "integration.dt_prepare=0.01"});
+  try {
+    run_simulation(cli);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("integration.dt"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(scratch("dt.h5")));
+  // an unreadable start file
+  Cli from_file = tiny_cli("nofile", {"start.file=/nonexistent/packing.data"});
+  EXPECT_ANY_THROW(run_simulation(from_file));
+}
