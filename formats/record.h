@@ -35,7 +35,7 @@ struct RecordHeader {
   std::string creator = "shearsim";
   std::string creator_version;  // code version (git describe)
   std::string config_text;      // the full resolved configuration (INI) for re-running
-  std::vector<Parameter> parameters;
+  std::vector<Parameter> parameters;  // read back grouped by section, sections in order of first appearance
   // Time-independent particle data of /particles/all (mobile spheres first, then walls).
   std::vector<std::int64_t> id;
   std::vector<std::int32_t> type;   // 1 = small (A), 2 = large (B), 3 = bottom wall, 4 = top wall
@@ -79,6 +79,9 @@ class RecordWriter {
   void append_sample(std::int64_t step, double time, const double* values, std::int32_t stage);
   void append_snapshot(const Snapshot& s);
   void flush();
+  // Flushes and closes, throwing FormatError on failure (added: the destructor does the
+  // same but can only report a failure on stderr). Further calls other than close() throw.
+  void close();
 
  private:
   struct Impl;

@@ -1,2 +1,3 @@
 include(GoogleTest)
 add_subdirectory(simulator)
+add_subdirectory(formats)

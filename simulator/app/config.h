@@ -43,7 +43,7 @@ struct Config {
   // [neighbour]
   double skin = 1e-3;           // m
   // [limits]
-  double max_overlap_ratio = 0.25;
+  double max_overlap_ratio = 0.5;   // a guard against blow-up, not a physical limit
   // [output]
   std::string output = "run.h5";
   std::int64_t sample_every = 1000;      // steps; 0 = no time series

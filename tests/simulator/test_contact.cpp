@@ -52,10 +52,11 @@ TEST(Hertz, TwoSphereForceAndEnergyByHand) {
   const double e_hand = std::sqrt(r_eff) * kKn * std::pow(delta, 2.5) / 2.5;
   // hand numbers: sqrt(2e-5 * 0.002475) = 2.2249e-4 m, F = 1.5e6 * 2.2249e-4 * 2e-5 = 6.6746e-3 N
   EXPECT_NEAR(f_hand, 6.6746e-3, 1e-7);
-  EXPECT_NEAR(p.f[0].z(), f_hand, 1e-15);  // at rest: no damping, no tangential force
+  // delta comes back from positions ~0.3 m apart: cancellation leaves ~1e-13 relative
+  EXPECT_NEAR(p.f[0].z(), f_hand, 1e-11 * f_hand);  // at rest: no damping, no tangential force
   EXPECT_NEAR(p.f[0].x(), 0.0, 1e-18);
   EXPECT_EQ(p.f[1], -p.f[0]);
-  EXPECT_NEAR(t.sum_e_n, e_hand, 1e-20);
+  EXPECT_NEAR(t.sum_e_n, e_hand, 1e-11 * e_hand);
   EXPECT_EQ(t.n_contacts, 1);
   // stiffness 1.5 K_N sqrt(delta R) is dF/ddelta
   const HertzNormal hn(kKn);

@@ -110,15 +110,17 @@ TEST(TinyScene, TrajectoryDoesNotDependOnTheSkin) {
 }
 
 TEST(TinyScene, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
-  const std::vector<std::string> opts = {"protocol.strain_target=0.02", "output.checkpoint_every=5000"};
+  const std::vector<std::string> opts = {"protocol.strain_target=0.02", "output.checkpoint_every=1000"};
   run_simulation(tiny_cli("straight", opts));
   // cut 1: at the end of the compression stage; cut 2: in the middle of the shear stage
   RunHooks h1;
   h1.stop_after_segment = [](const RunState& rs) { return rs.segment == 1; };
   run_simulation(tiny_cli("cut", opts), h1);
-  const std::int64_t mid = final_state("straight").step - 5000 * 1;  // a periodic checkpoint inside the shear
+  const std::int64_t cut1 = formats::read_checkpoint(scratch("cut.ckpt.h5").string()).step;
+  const std::int64_t end = final_state("straight").step;
   RunHooks h2;
-  h2.stop_at_step = (mid / 5000) * 5000;
+  h2.stop_at_step = ((cut1 + end) / 2 / 1000) * 1000;  // a periodic checkpoint inside the shear stage
+  ASSERT_GT(h2.stop_at_step, cut1);
   run_simulation(resume_cli(scratch("cut.ckpt.h5").string()), h2);
   EXPECT_EQ(formats::read_checkpoint(scratch("cut.ckpt.h5").string()).step, h2.stop_at_step);
   run_simulation(resume_cli(scratch("cut.ckpt.h5").string()));

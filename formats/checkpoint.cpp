@@ -1,0 +1,201 @@
+#include "formats/checkpoint.h"
+
+#include <cstdio>
+#include <cstring>
+#include <cerrno>
+#include <filesystem>
+
+#include "formats/h5.h"
+
+namespace formats {
+namespace {
+
+struct Sizes {
+  hsize_t n = 0;  // spheres
+  hsize_t h = 0;  // history pairs
+  hsize_t a = 0;  // accumulators
+};
+
+std::vector<hsize_t> expected_dims(Shape s, const Sizes& z) {
+  switch (s) {
+    case Shape::kN: return {z.n};
+    case Shape::kN3: return {z.n, 3};
+    case Shape::kH: return {z.h};
+    case Shape::kH3: return {z.h, 3};
+    case Shape::kA: return {z.a};
+    default: return {};
+  }
+}
+
+const char* scalar_name(CheckpointScalar k) { return kCheckpointScalars[k].name; }
+
+void check_sizes(const std::string& path, const CheckpointData& c) {
+  const std::size_t n = c.id.size(), h = c.hist_i.size();
+  auto need = [&](const char* name, std::size_t got, std::size_t want, const char* rule) {
+    if (got != want)
+      throw FormatError(path + ": checkpoint: " + name + " has " + std::to_string(got) + " values, expected " +
+                        std::to_string(want) + " (" + rule + ")");
+  };
+  need("type", c.type.size(), n, "N = size of id");
+  need("radius", c.radius.size(), n, "N = size of id");
+  need("mass", c.mass.size(), n, "N = size of id");
+  need("position", c.position.size(), 3 * n, "3 N");
+  need("velocity", c.velocity.size(), 3 * n, "3 N");
+  need("spin", c.spin.size(), 3 * n, "3 N");
+  need("force", c.force.size(), 3 * n, "3 N");
+  need("torque", c.torque.size(), 3 * n, "3 N");
+  need("hist_j", c.hist_j.size(), h, "H = size of hist_i");
+  need("hist_xi", c.hist_xi.size(), 3 * h, "3 H");
+  if (c.n_mobile < 0 || static_cast<std::size_t>(c.n_mobile) > n)
+    throw FormatError(path + ": checkpoint: n_mobile must be in [0, " + std::to_string(n) + "] (got " +
+                      std::to_string(c.n_mobile) + ")");
+}
+
+template <class T>
+void put(h5::File& f, CheckpointDataset k, const std::vector<T>& v, const Sizes& z) {
+  const DatasetSpec& s = kCheckpointDatasets[k];
+  h5::Dataset d = f.create_fixed(s.path, s.type, expected_dims(s.shape, z));
+  d.set_string_attr(kAttrUnit, s.unit);
+  d.set_string_attr(kAttrDescription, s.description);
+  d.write_all(v.data(), v.size());
+}
+
+template <class T>
+std::vector<T> get(const h5::File& f, CheckpointDataset k, const Sizes& z) {
+  const DatasetSpec& s = kCheckpointDatasets[k];
+  h5::Dataset d = f.open_dataset(s.path);
+  d.check_type(s.type);
+  const std::vector<hsize_t> dims = d.dims(), want = expected_dims(s.shape, z);
+  if (dims != want)
+    d.fail("shape " + h5::dims_text(dims) + ", expected " + h5::dims_text(want) + " = " + shape_name(s.shape) + " with N = " +
+           std::to_string(z.n) + " (" + scalar_name(kCkNSpheres) + "), H = " + std::to_string(z.h) + " (" +
+           scalar_name(kCkNHistory) + ")");
+  return d.read_all<T>();
+}
+
+void write_file(const std::string& tmp, const CheckpointData& c) {
+  const Sizes z{c.id.size(), c.hist_i.size(), c.accumulators.size()};
+  h5::File f = h5::File::create(tmp);
+  f.set_string_attr(kAttrSchemaName, kCheckpointSchemaName);
+  f.set_int_attr(kAttrSchemaVersion, kCheckpointSchemaVersion, DType::kInt32);
+  f.set_string_attr(scalar_name(kCkCreatorVersion), c.creator_version);
+  f.set_string_attr(scalar_name(kCkConfigText), c.config_text);
+  f.set_string_attr(scalar_name(kCkRngState), c.rng_state);
+  f.set_int_attr(scalar_name(kCkStep), c.step, DType::kInt64);
+  f.set_double_attr(scalar_name(kCkTime), c.time);
+  f.set_int_attr(scalar_name(kCkStage), c.stage, DType::kInt32);
+  f.set_int_attr(scalar_name(kCkStageStep), c.stage_step, DType::kInt64);
+  f.set_int_attr(scalar_name(kCkNMobile), c.n_mobile, DType::kInt64);
+  f.set_int_attr(scalar_name(kCkNSpheres), static_cast<std::int64_t>(z.n), DType::kInt64);
+  f.set_int_attr(scalar_name(kCkNHistory), static_cast<std::int64_t>(z.h), DType::kInt64);
+  f.set_double_attr(scalar_name(kCkBottomXOffset), c.bottom_x_offset);
+  f.set_double_attr(scalar_name(kCkTopXOffset), c.top_x_offset);
+  f.set_double_attr(scalar_name(kCkTopZ), c.top_z);
+  f.set_double_attr(scalar_name(kCkStrain), c.strain);
+  f.set_double_attr(scalar_name(kCkBoxX), c.box_x);
+  f.set_double_attr(scalar_name(kCkBoxY), c.box_y);
+  put(f, kCkId, c.id, z);
+  put(f, kCkType, c.type, z);
+  put(f, kCkRadius, c.radius, z);
+  put(f, kCkMass, c.mass, z);
+  put(f, kCkPosition, c.position, z);
+  put(f, kCkVelocity, c.velocity, z);
+  put(f, kCkSpin, c.spin, z);
+  put(f, kCkForce, c.force, z);
+  put(f, kCkTorque, c.torque, z);
+  put(f, kCkHistI, c.hist_i, z);
+  put(f, kCkHistJ, c.hist_j, z);
+  put(f, kCkHistXi, c.hist_xi, z);
+  put(f, kCkAccumulators, c.accumulators, z);
+  f.flush();
+  f.close();
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const CheckpointData& c) {
+  check_sizes(path, c);
+  const std::string tmp = path + ".tmp";
+  try {
+    write_file(tmp, c);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  // The data must be on disk before the rename makes it the checkpoint, or a power cut
+  // could leave an empty file under the old name.
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw FormatError(path + ": cannot rename " + tmp + " over it: " + std::strerror(err));
+  }
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  h5::sync_path(dir.empty() ? "." : dir.string(), "the checkpoint directory");
+}
+
+CheckpointData read_checkpoint(const std::string& path) {
+  h5::File f = h5::File::open_read(path);
+  if (!f.has_attribute(kAttrSchemaName))
+    f.fail(std::string("not a shearsim checkpoint: root attribute '") + kAttrSchemaName + "' is missing (expected '" +
+           kCheckpointSchemaName + "')");
+  const std::string name = f.string_attr(kAttrSchemaName);
+  if (name != kCheckpointSchemaName)
+    f.fail(std::string(kAttrSchemaName) + ": expected '" + kCheckpointSchemaName + "', found '" + name + "'" +
+           (name == kRecordSchemaName ? "; this is a run record, not a checkpoint" : ""));
+  if (!f.has_attribute(kAttrSchemaVersion))
+    f.fail(std::string("root attribute '") + kAttrSchemaVersion + "' is missing (expected " +
+           std::to_string(kCheckpointSchemaVersion) + ")");
+  const std::int64_t version = f.int_attr(kAttrSchemaVersion);
+  if (version != kCheckpointSchemaVersion)
+    f.fail(std::string(kAttrSchemaVersion) + ": expected " + std::to_string(kCheckpointSchemaVersion) + ", found " +
+           std::to_string(version) + " (this build reads " + kCheckpointSchemaName + " version " +
+           std::to_string(kCheckpointSchemaVersion) + " only)");
+
+  CheckpointData c;
+  c.creator_version = f.string_attr(scalar_name(kCkCreatorVersion));
+  c.config_text = f.string_attr(scalar_name(kCkConfigText));
+  c.rng_state = f.string_attr(scalar_name(kCkRngState));
+  c.step = f.int_attr(scalar_name(kCkStep));
+  c.time = f.double_attr(scalar_name(kCkTime));
+  c.stage = static_cast<std::int32_t>(f.int_attr(scalar_name(kCkStage)));
+  c.stage_step = f.int_attr(scalar_name(kCkStageStep));
+  c.n_mobile = f.int_attr(scalar_name(kCkNMobile));
+  const std::int64_t n = f.int_attr(scalar_name(kCkNSpheres)), h = f.int_attr(scalar_name(kCkNHistory));
+  if (n < 0 || h < 0)
+    f.fail(std::string(scalar_name(kCkNSpheres)) + " and " + scalar_name(kCkNHistory) + " must be >= 0 (found " +
+           std::to_string(n) + ", " + std::to_string(h) + ")");
+  if (c.n_mobile < 0 || c.n_mobile > n)
+    f.fail(std::string(scalar_name(kCkNMobile)) + ": expected a value in [0, " + std::to_string(n) + "], found " +
+           std::to_string(c.n_mobile));
+  c.bottom_x_offset = f.double_attr(scalar_name(kCkBottomXOffset));
+  c.top_x_offset = f.double_attr(scalar_name(kCkTopXOffset));
+  c.top_z = f.double_attr(scalar_name(kCkTopZ));
+  c.strain = f.double_attr(scalar_name(kCkStrain));
+  c.box_x = f.double_attr(scalar_name(kCkBoxX));
+  c.box_y = f.double_attr(scalar_name(kCkBoxY));
+
+  Sizes z{static_cast<hsize_t>(n), static_cast<hsize_t>(h), 0};
+  {
+    // The accumulators have no size of their own to check against; they only must be 1-D.
+    h5::Dataset acc = f.open_dataset(kCheckpointDatasets[kCkAccumulators].path);
+    const auto dims = acc.dims();
+    if (dims.size() != 1) acc.fail("shape " + h5::dims_text(dims) + ", expected (A)");
+    z.a = dims[0];
+  }
+  c.id = get<std::int64_t>(f, kCkId, z);
+  c.type = get<std::int32_t>(f, kCkType, z);
+  c.radius = get<double>(f, kCkRadius, z);
+  c.mass = get<double>(f, kCkMass, z);
+  c.position = get<double>(f, kCkPosition, z);
+  c.velocity = get<double>(f, kCkVelocity, z);
+  c.spin = get<double>(f, kCkSpin, z);
+  c.force = get<double>(f, kCkForce, z);
+  c.torque = get<double>(f, kCkTorque, z);
+  c.hist_i = get<std::int64_t>(f, kCkHistI, z);
+  c.hist_j = get<std::int64_t>(f, kCkHistJ, z);
+  c.hist_xi = get<double>(f, kCkHistXi, z);
+  c.accumulators = get<double>(f, kCkAccumulators, z);
+  return c;
+}
+
+}  // namespace formats
