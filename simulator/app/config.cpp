@@ -286,9 +286,16 @@ std::vector<formats::Parameter> parameter_list(const Config& c_in) {
     const auto dot = name.find('.');
     out.push_back({name.substr(0, dot), name.substr(dot + 1), to_text(o.target), o.unit});
   }
-  out.push_back({"derived", "z0", num(c.z0), "m"});
-  out.push_back({"derived", "shear_rate", num(c.shear_rate), "1/s"});
-  out.push_back({"derived", "v_c", num(c.contact.v_c), "m/s"});
+  auto exact = [](double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+  };
+  out.push_back({"derived", "z0", exact(c.z0), "m"});
+  out.push_back({"derived", "shear_rate", exact(c.shear_rate), "1/s"});
+  out.push_back({"derived", "v_c", exact(c.contact.v_c), "m/s"});
+  out.push_back({"derived", "phi", exact(c.phi), "1"});
   return out;
 }
 

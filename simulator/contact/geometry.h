@@ -22,7 +22,7 @@ struct Geometry {
   double r_eff;       // R_ij, m
   double ddelta_dt;   // overlap rate, m/s
   double sqrt_dr;     // sqrt(delta R_ij), m: the Hertz factor shared by every piece
-  Vec3 v_t;           // tangential slip velocity at the contact, m/s
+  Vec3 v_t = Vec3::Zero();  // tangential slip velocity at the contact, m/s (unused without friction)
 };
 
 // Forces on sphere i (those on j are the opposites) and per-contact bookkeeping.

@@ -12,6 +12,7 @@
 #include "simulator/app/run.h"
 #include "simulator/integrate/velocity_verlet.h"
 #include "simulator/protocol/scene.h"
+#include "simulator/start_file.h"
 
 using namespace sim;
 namespace fs = std::filesystem;
@@ -228,4 +229,64 @@ TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
   // an unreadable start file
   Cli from_file = tiny_cli("nofile", {"start.file=/nonexistent/packing.data"});
   EXPECT_ANY_THROW(run_simulation(from_file));
+}
+
+TEST(TinyScene, DecorrelationCyclesOpenShearAndClose) {
+  run_simulation(tiny_cli("decor", {"protocol.decorrelate_cycles=1", "protocol.decorrelate_strain=0.01",
+                                    "protocol.decorrelate_dilation=0.05", "protocol.strain_target=0.005"}));
+  formats::RecordReader r(scratch("decor.h5").string());
+  const auto stage = r.sample_stage();
+  const auto z = r.observable("top_wall_z"), strain = r.observable("strain");
+  const double z0 = std::stod(r.parameter("derived", "z0").value);
+  double z_max_decor = 0, strain_end_decor = 0;
+  bool saw_shear = false;
+  for (std::size_t k = 0; k < stage.size(); ++k) {
+    if (stage[k] == kStageDecorrelate) {
+      z_max_decor = std::max(z_max_decor, z.value[k]);
+      strain_end_decor = strain.value[k];
+      EXPECT_FALSE(saw_shear);  // stages come in order
+    }
+    if (stage[k] == kStageShear) {
+      saw_shear = true;
+      EXPECT_NEAR(z.value[k], z0, 1e-12 * z0);  // closed back to Z0 exactly
+    }
+  }
+  EXPECT_TRUE(saw_shear);
+  EXPECT_NEAR(z_max_decor, 1.05 * z0, 1e-9 * z0);
+  EXPECT_NEAR(strain_end_decor, 0.01, 2e-3);
+  EXPECT_NEAR(final_state("decor").strain, 0.015, 1e-3);
+}
+
+TEST(TinyScene, StartsFromALammpsDataFileOfItsOwnPacking) {
+  run_simulation(tiny_cli("export", {"protocol.strain_target=0.002"}));
+  const formats::CheckpointData ck = final_state("export");
+  StartConfig sc;
+  const double pi = 3.14159265358979323846;
+  double z_top = 0;
+  for (std::size_t k = 0; k < ck.id.size(); ++k) {
+    sc.id.push_back(ck.id[k]);
+    sc.type.push_back(ck.type[k]);
+    sc.diameter.push_back(2 * ck.radius[k]);
+    const double vol = pi / 6 * std::pow(2 * ck.radius[k], 3);
+    sc.density.push_back(k < static_cast<std::size_t>(ck.n_mobile) ? ck.mass[k] / vol : 1000.0);
+    for (int d = 0; d < 3; ++d) {
+      sc.position.push_back(ck.position[3 * k + d]);
+      sc.velocity.push_back(0.0);
+      sc.omega.push_back(0.0);
+    }
+    if (ck.type[k] == kTypeTopWall) z_top = ck.position[3 * k + 2];
+  }
+  sc.hi[0] = ck.box_x;
+  sc.hi[1] = ck.box_y;
+  sc.lo[2] = -0.01;
+  sc.hi[2] = z_top + 0.01;
+  const fs::path data = scratch("packing.data");
+  write_lammps_data(data.string(), sc, UnitSystem::cgs, "tiny packing in cgs");
+  const auto s = run_simulation(tiny_cli("from_file", {"start.file=" + data.string(), "start.units=cgs",
+                                                       "protocol.strain_target=0.002"}));
+  EXPECT_NEAR(s.config.z0, z_top, 1e-12);
+  EXPECT_NEAR(s.config.phi, 0.671, 1e-9);  // the same packing, in another unit system
+  EXPECT_NEAR(s.strain, 0.002, 1e-4);
+  formats::RecordReader r(scratch("from_file.h5").string());
+  for (double v : r.observable("n_C").value) EXPECT_GT(v, 2.0);
 }
