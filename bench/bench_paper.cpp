@@ -4,7 +4,8 @@
 // checkpoint next to the binary), then from that same state shears for a fixed number of
 // steps with each contact law and prints microseconds per particle-step, contacts per
 // particle and neighbour-list builds, with each law's ratio to the CH figure of the same run.
-// Usage: bench_paper [--steps N] [--state PATH] [--threads-list 1,2]
+// Usage: bench_paper [--steps N] [--repeats R] [--state PATH] [--threads-list 1,2] [--export-lammps FILE]
+// Each case runs N steps in R blocks and reports the fastest block (min over repeats).
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/app/run.h"
+#include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 
 using namespace sim;
@@ -22,9 +24,13 @@ int main(int argc, char** argv) {
   long steps = 20000;
   std::string state = "bench_paper_state.ckpt.h5";
   std::vector<int> threads = {1, 2};
+  int repeats = 5;
+  std::string export_path;
   for (int a = 1; a + 1 < argc; a += 2) {
     if (!std::strcmp(argv[a], "--steps")) steps = std::stol(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--repeats")) repeats = std::max(1, std::stoi(argv[a + 1]));
     else if (!std::strcmp(argv[a], "--state")) state = argv[a + 1];
+    else if (!std::strcmp(argv[a], "--export-lammps")) export_path = argv[a + 1];
     else if (!std::strcmp(argv[a], "--threads-list")) {
       threads.clear();
       std::string s = argv[a + 1];
@@ -49,9 +55,20 @@ int main(int argc, char** argv) {
     }
     const formats::CheckpointData ck = formats::read_checkpoint(state);
     Config c = parse_ini_text(ck.config_text, {}, nullptr);
+    if (!export_path.empty()) {
+      // The same state for LAMMPS (bench/lammps/in.paper_bench), walls moving as in the shear.
+      Particles p;
+      Box box;
+      Walls w;
+      from_checkpoint(ck, p, box, w);
+      w.bottom_vx = -0.5 * c.wall_speed;
+      w.top_vx = 0.5 * c.wall_speed;
+      write_lammps_data(export_path, to_start_config(p, box, w, c.d), UnitSystem::si, "bench_paper state");
+      std::printf("wrote %s\n", export_path.c_str());
+    }
     std::printf("paper scene phi = %.3f, %lld mobile spheres, dt = %g s, %ld steps per case\n", c.phi,
                 static_cast<long long>(ck.n_mobile), c.dt, steps);
-    std::printf("%-14s %8s %14s %12s %12s %10s\n", "law", "threads", "us/particle-step", "contacts/ptcl",
+    std::printf("%-14s %8s %16s %13s %10s %10s\n", "law", "threads", "us/particle-step", "contacts/ptcl",
                 "nbr builds", "ratio");
     double baseline = 0;
     for (int nt : threads) {
@@ -71,15 +88,21 @@ int main(int argc, char** argv) {
         e->walls.bottom_vx = -0.5 * c.wall_speed;
         e->walls.top_vx = 0.5 * c.wall_speed;
         const std::int64_t b0 = e->list.n_builds();
-        const auto t0 = std::chrono::steady_clock::now();
-        for (long s = 0; s < steps; ++s) e->step(false, nullptr);
-        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // The same steps in `repeats` timed blocks; the fastest block is the figure (the
+        // others carry the noise of a shared machine).
+        double sec = 1e300;
+        for (int rep = 0; rep < repeats; ++rep) {
+          const auto t0 = std::chrono::steady_clock::now();
+          for (long s = 0; s < steps / repeats; ++s) e->step(false, nullptr);
+          sec = std::min(sec, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        sec *= static_cast<double>(repeats);
         e->step(true, nullptr);
         const double us = 1e6 * sec / (static_cast<double>(steps) * static_cast<double>(e->p.n_mobile));
         if (baseline == 0) baseline = us;
         const double cpp = static_cast<double>(2 * e->tally.n_contacts - e->tally.n_wall_contacts) /
                            static_cast<double>(e->p.n_mobile);
-        std::printf("%-14s %8d %14.4f %12.3f %12lld %10.3f\n", model, nt, us, cpp,
+        std::printf("%-14s %8d %16.4f %13.3f %10lld %10.3f\n", model, nt, us, cpp,
                     static_cast<long long>(e->list.n_builds() - b0), us / baseline);
       }
     }

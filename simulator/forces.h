@@ -60,7 +60,9 @@ struct ForceScratch {
 // step, 0 for the set-up evaluation (as LAMMPS's setup leaves histories untouched).
 template <bool kTally, class Law>
 void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt_history, std::size_t i_begin,
-                 std::size_t i_end, Vec3* f, Vec3* t, StepTally& tally, ContactSink* sink) {
+                 std::size_t i_end, Vec3* f, Vec3* t, StepTally& tally_out, ContactSink* sink) {
+  // Accumulate on the stack: threads' tallies sit side by side in memory (false sharing).
+  StepTally tally{};
   using contact::Geometry;
   using contact::Result;
   const std::size_t n_mob = p.n_mobile;
@@ -139,6 +141,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
     f[i] += fi;
     t[i] += ti;
   }
+  tally_out = tally;
 }
 
 inline void merge_tally(StepTally& into, const StepTally& a) {
@@ -159,9 +162,19 @@ inline void merge_tally(StepTally& into, const StepTally& a) {
   into.sum_mu += a.sum_mu;
 }
 
-// All contact forces. With n_threads > 1 (OpenMP) the mobile spheres are cut into equal index
-// ranges, one per thread, each adding into its own buffers, which are then summed in thread
-// order: the result depends on the thread count but not on the skin, the list or timing.
+// First mobile index of thread th of nt. In a half list sphere i holds the pairs with j > i,
+// about (n - i) of them for randomly numbered spheres, so equal work needs the cuts at
+// n (1 - sqrt(1 - th/nt)). The cuts depend on n and nt only, never on the list.
+inline std::size_t thread_range_begin(std::size_t n, std::size_t th, std::size_t nt) {
+  if (th >= nt) return n;
+  const double frac = 1.0 - std::sqrt(1.0 - static_cast<double>(th) / static_cast<double>(nt));
+  return std::min(n, static_cast<std::size_t>(frac * static_cast<double>(n)));
+}
+
+// All contact forces. With n_threads > 1 (OpenMP) the mobile spheres are cut into index
+// ranges of about equal work, one per thread, each adding into its own buffers, which are then
+// summed in thread order: the result depends on the thread count but not on the skin, the
+// list or timing.
 template <bool kTally, class Law>
 void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_history, StepTally& tally,
                     ContactSink* sink, ForceScratch* scratch = nullptr, int n_threads = 1) {
@@ -191,7 +204,7 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
     auto& tb = scratch->t[th];
     fb.assign(n, Vec3::Zero());
     tb.assign(n, Vec3::Zero());
-    const std::size_t lo = p.n_mobile * th / nt, hi = p.n_mobile * (th + 1) / nt;
+    const std::size_t lo = thread_range_begin(p.n_mobile, th, nt), hi = thread_range_begin(p.n_mobile, th + 1, nt);
     ContactSink* my_sink = nullptr;
     if (sink) {
       scratch->sink[th].clear();

@@ -119,6 +119,32 @@ Scene generate_scene(const Config& c, Rng& rng) {
   return s;
 }
 
+StartConfig to_start_config(const Particles& p, const Box& box, const Walls& w, double d, double wall_density) {
+  StartConfig sc;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    sc.id.push_back(p.id[k]);
+    sc.type.push_back(p.type[k]);
+    sc.diameter.push_back(2 * p.radius[k]);
+    const double vol = 4.0 / 3.0 * kPi * p.radius[k] * p.radius[k] * p.radius[k];
+    sc.density.push_back(k < p.n_mobile ? p.mass[k] / vol : wall_density);
+    const Vec3 v = k < p.n_mobile ? p.v[k] : Vec3(p.is_top(k) ? w.top_vx : w.bottom_vx, 0, p.is_top(k) ? w.top_vz : 0);
+    const Vec3 om = k < p.n_mobile ? p.w[k] : Vec3::Zero();
+    const Vec3 x(p.x[k].x() - box.lx * std::floor(p.x[k].x() / box.lx),
+                 p.x[k].y() - box.ly * std::floor(p.x[k].y() / box.ly), p.x[k].z());
+    for (int a = 0; a < 3; ++a) {
+      sc.position.push_back(x[a]);
+      sc.velocity.push_back(v[a]);
+      sc.omega.push_back(om[a]);
+    }
+  }
+  sc.lo[0] = sc.lo[1] = 0;
+  sc.hi[0] = box.lx;
+  sc.hi[1] = box.ly;
+  sc.lo[2] = -d;
+  sc.hi[2] = w.top_z + d;
+  return sc;
+}
+
 Scene scene_from_file(Config& c) {
   const StartConfig f = c.start_format == "lammps"
                             ? read_lammps_data(c.start_file, parse_unit_system(c.start_units, "start.units"))

@@ -11,6 +11,7 @@
 
 #include "simulator/app/config.h"
 #include "simulator/protocol/rng.h"
+#include "simulator/start_file.h"
 #include "simulator/state.h"
 
 namespace sim {
@@ -26,5 +27,12 @@ Scene scene_from_file(Config& c);
 
 // Fills derived mass data (inverse mass and inertia) from radius and mass.
 void finish_particles(Particles& p);
+
+// The state as a start configuration (types 1, 2 mobile; 3 bottom wall; 4 top wall), for
+// write_lammps_data / write_extxyz: mobile densities from mass and radius, wall spheres given
+// density wall_density and their wall's velocity, x and y folded into the box, z bounds one d
+// beyond the walls.
+
+StartConfig to_start_config(const Particles& p, const Box& box, const Walls& w, double d, double wall_density = 1000.0);
 
 }  // namespace sim

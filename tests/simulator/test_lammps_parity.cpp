@@ -13,6 +13,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/app/run.h"
+#include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 #include "simulator/start_file.h"
 
@@ -52,35 +53,12 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   Box box;
   Walls w;
   from_checkpoint(ck, p, box, w);
-  // Hand the state to LAMMPS, histories zero on both sides.
-  StartConfig sc;
-  const double pi = 3.14159265358979323846;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    sc.id.push_back(static_cast<std::int64_t>(k) + 1);
-    sc.type.push_back(p.type[k]);
-    sc.diameter.push_back(2 * p.radius[k]);
-    const double vol = pi / 6 * std::pow(2 * p.radius[k], 3);
-    sc.density.push_back(k < p.n_mobile ? p.mass[k] / vol : 1000.0);
-    const bool top = p.is_top(k);
-    const Vec3 v = k < p.n_mobile ? p.v[k] : Vec3((top ? 0.5 : -0.5) * c.wall_speed, 0, 0);
-    for (int d = 0; d < 3; ++d) {
-      sc.position.push_back(p.x[k][d]);
-      sc.velocity.push_back(v[d]);
-      sc.omega.push_back(k < p.n_mobile ? p.w[k][d] : 0.0);
-    }
-  }
-  sc.lo[0] = 0;
-  sc.hi[0] = box.lx;
-  sc.lo[1] = 0;
-  sc.hi[1] = box.ly;
-  sc.lo[2] = -c.d;
-  sc.hi[2] = w.top_z + c.d;
-  // LAMMPS wants the periodic coordinates inside the box at read time.
-  StartConfig wrapped = sc;
-  for (std::size_t k = 0; k < sc.size(); ++k) {
-    wrapped.position[3 * k] -= box.lx * std::floor(sc.position[3 * k] / box.lx);
-    wrapped.position[3 * k + 1] -= box.ly * std::floor(sc.position[3 * k + 1] / box.ly);
-  }
+  // Hand the state to LAMMPS, histories zero on both sides; walls move at -U/2 and +U/2.
+  w.bottom_vx = -0.5 * c.wall_speed;
+  w.top_vx = 0.5 * c.wall_speed;
+  w.top_vz = 0;
+  const StartConfig wrapped = to_start_config(p, box, w, c.d);
+  std::vector<Vec3> x_start = p.x;
   write_lammps_data((dir / "start.data").string(), wrapped, UnitSystem::si, "parity test");
   const int n_steps = 200;
   {
@@ -107,9 +85,6 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   ContactParams cp = c.contact;
   cp.model = "ch";
   auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, cp);
-  e->walls.bottom_vx = -0.5 * c.wall_speed;
-  e->walls.top_vx = 0.5 * c.wall_speed;
-  e->walls.top_vz = 0;
   e->setup_forces();  // fresh list, zero histories, forces at the start as LAMMPS's setup
   for (int s = 0; s < n_steps; ++s) e->step(s == n_steps - 1, nullptr);
   ASSERT_GT(e->tally.n_sliding, 0) << "the comparison should include sliding contacts";
@@ -123,7 +98,7 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
     dx.x() -= box.lx * std::round(dx.x() / box.lx);
     dx.y() -= box.ly * std::round(dx.y() / box.ly);
     worst_x = std::max(worst_x, dx.norm());
-    moved = std::max(moved, (e->p.x[i] - Vec3(sc.position[3 * i], sc.position[3 * i + 1], sc.position[3 * i + 2])).norm());
+    moved = std::max(moved, (e->p.x[i] - x_start[i]).norm());
     const Vec3 v(out.velocity[3 * k], out.velocity[3 * k + 1], out.velocity[3 * k + 2]);
     const Vec3 om(out.omega[3 * k], out.omega[3 * k + 1], out.omega[3 * k + 2]);
     worst_v = std::max(worst_v, (v - e->p.v[i]).norm());

@@ -260,26 +260,13 @@ TEST(TinyScene, DecorrelationCyclesOpenShearAndClose) {
 TEST(TinyScene, StartsFromALammpsDataFileOfItsOwnPacking) {
   run_simulation(tiny_cli("export", {"protocol.strain_target=0.002"}));
   const formats::CheckpointData ck = final_state("export");
-  StartConfig sc;
-  const double pi = 3.14159265358979323846;
-  double z_top = 0;
-  for (std::size_t k = 0; k < ck.id.size(); ++k) {
-    sc.id.push_back(ck.id[k]);
-    sc.type.push_back(ck.type[k]);
-    sc.diameter.push_back(2 * ck.radius[k]);
-    const double vol = pi / 6 * std::pow(2 * ck.radius[k], 3);
-    sc.density.push_back(k < static_cast<std::size_t>(ck.n_mobile) ? ck.mass[k] / vol : 1000.0);
-    for (int d = 0; d < 3; ++d) {
-      sc.position.push_back(ck.position[3 * k + d]);
-      sc.velocity.push_back(0.0);
-      sc.omega.push_back(0.0);
-    }
-    if (ck.type[k] == kTypeTopWall) z_top = ck.position[3 * k + 2];
-  }
-  sc.hi[0] = ck.box_x;
-  sc.hi[1] = ck.box_y;
-  sc.lo[2] = -0.01;
-  sc.hi[2] = z_top + 0.01;
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(ck, p, box, w);
+  StartConfig sc = to_start_config(p, box, w, 0.01);
+  std::fill(sc.velocity.begin(), sc.velocity.end(), 0.0);
+  const double z_top = w.top_z;
   const fs::path data = scratch("packing.data");
   write_lammps_data(data.string(), sc, UnitSystem::cgs, "tiny packing in cgs");
   const auto s = run_simulation(tiny_cli("from_file", {"start.file=" + data.string(), "start.units=cgs",
