@@ -14,9 +14,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     const sim::RunSummary s = sim::run_simulation(cli);
-    const double per_strain = s.strain > 0 ? s.wall_seconds / s.strain : 0.0;
+    const double per_strain = s.shear_strain > 0 ? s.shear_seconds / s.shear_strain : 0.0;
     std::fprintf(stderr,
-                 "shearsim: %lld steps, strain %.4f, wall time %.1f s (%.1f s per unit strain), "
+                 "shearsim: %lld steps, strain %.4f, wall time %.1f s (shear stage: %.1f s per unit strain), "
                  "%lld neighbour builds, energy residual %.3e; record %s, checkpoint %s\n",
                  static_cast<long long>(s.steps), s.strain, s.wall_seconds, per_strain,
                  static_cast<long long>(s.neighbour_builds), s.energy_residual, s.config.output.c_str(),

@@ -110,6 +110,8 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   summary.strain = rs.strain - strain0;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.neighbour_builds = engine->list.n_builds();
+  summary.shear_seconds = rs.shear_seconds;
+  summary.shear_strain = rs.shear_strain;
   summary.config = c;
   // Energy residual of the final state.
   {

@@ -12,6 +12,8 @@ struct RunSummary {
   std::int64_t steps = 0;
   double strain = 0;
   double wall_seconds = 0;
+  double shear_seconds = 0;  // of which in the shear stage
+  double shear_strain = 0;   // strain sheared in the shear stage by this process
   double energy_residual = 0;  // of the last sample, NaN if none
   std::int64_t neighbour_builds = 0;
   Config config;

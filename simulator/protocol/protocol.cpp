@@ -136,6 +136,10 @@ void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs,
       throw NumericalError(std::string(err.what()) + " (stage " + seg.name + "); the record is flushed up to here; the last good checkpoint is " +
                            io.checkpoint_path + where);
     }
+    if (seg.stage == kStageShear) {
+      rs.shear_seconds += std::chrono::duration<double>(clock::now() - seg_start).count();
+      rs.shear_strain += rs.strain - rs.audit.segment_strain0;
+    }
     rec.flush();
     RunState next = rs;
     ++next.segment;

@@ -48,6 +48,9 @@ struct RunState {
   std::int64_t segment_step = 0;
   double strain = 0;
   Audit audit;
+  // Not checkpointed: what this process spent in shearing segments (wall time per strain).
+  double shear_seconds = 0;
+  double shear_strain = 0;
 };
 
 struct RunIo {

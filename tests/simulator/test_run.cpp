@@ -277,3 +277,19 @@ TEST(TinyScene, StartsFromALammpsDataFileOfItsOwnPacking) {
   formats::RecordReader r(scratch("from_file.h5").string());
   for (double v : r.observable("n_C").value) EXPECT_GT(v, 2.0);
 }
+
+TEST(TinyScene, TwoThreadsAreReproducibleAndSkinIndependent) {
+  // a shorter preparation: threads on 290 spheres are all overhead, and CTest runs in parallel
+  const std::vector<std::string> base = {"protocol.strain_target=0.005", "run.threads=2", "protocol.phi_init=0.35",
+                                         "protocol.compress_speed=0.1"};
+  auto with = [&](std::string extra) {
+    auto v = base;
+    v.push_back(std::move(extra));
+    return v;
+  };
+  run_simulation(tiny_cli("t2_a", with("neighbour.skin=0.001")));
+  run_simulation(tiny_cli("t2_b", with("neighbour.skin=0.001")));
+  run_simulation(tiny_cli("t2_c", with("neighbour.skin=0.0025")));
+  expect_same_state(final_state("t2_a"), final_state("t2_b"));
+  expect_same_state(final_state("t2_a"), final_state("t2_c"));
+}
