@@ -276,6 +276,18 @@ TEST(TinyScene, StartsFromALammpsDataFileOfItsOwnPacking) {
   EXPECT_NEAR(s.strain, 0.002, 1e-4);
   formats::RecordReader r(scratch("from_file.h5").string());
   for (double v : r.observable("n_C").value) EXPECT_GT(v, 2.0);
+  // the same packing as extended XYZ (types 3 and 4 are the walls there too)
+  const fs::path xyz = scratch("packing.xyz");
+  write_extxyz(xyz.string(), sc, "tiny packing");
+  const auto sx = run_simulation(tiny_cli("from_xyz", {"start.file=" + xyz.string(), "start.format=extxyz",
+                                                       "protocol.strain_target=0.002"}));
+  EXPECT_NEAR(sx.config.phi, 0.671, 1e-9);
+  EXPECT_NEAR(sx.config.z0, z_top, 1e-12);
+  // same contacts at the start (the cgs file cost one rounding, so not the same bits)
+  formats::RecordReader rx(scratch("from_xyz.h5").string());
+  EXPECT_EQ(rx.observable("n_C").value.front(), r.observable("n_C").value.front());
+  EXPECT_NEAR(rx.observable("rho_EE").value.front(), r.observable("rho_EE").value.front(),
+              1e-9 * r.observable("rho_EE").value.front());
 }
 
 TEST(TinyScene, TwoThreadsAreReproducibleAndSkinIndependent) {
