@@ -55,6 +55,9 @@ enum Obs : std::size_t {
   kDissDamping,
   kDissFriction,
   kEnergyResidual,
+  kAbsorbedTangential,
+  kTangentialOther,
+  kIntegrationResidual,
   kObsCount
 };
 
@@ -85,7 +88,16 @@ inline constexpr std::array<ObservableSpec, kObsCount> kObservables = {{
     {"work_walls", "J", "work done by the walls on the mobile spheres since the start of the stage record"},
     {"dissipated_damping", "J", "energy dissipated by normal viscous damping, integrated"},
     {"dissipated_friction", "J", "energy dissipated by frictional sliding, integrated"},
-    {"energy_residual", "1", "(work_walls - change of elastic+kinetic - dissipated) / max(|work_walls|, tiny)"},
+    {"energy_residual", "1",
+     "SPEC audit: (work_walls - change of (E_N + E_T + kinetic) - dissipated_damping - dissipated_friction) / scale, "
+     "scale = max(|work_walls|, |change| + dissipated)"},
+    {"absorbed_tangential", "J", "work absorbed by the tangential contact forces, integral of -F_T . v_T dt"},
+    {"tangential_other", "J",
+     "absorbed_tangential - change of E_T - dissipated_friction: energy the tangential springs gain or lose by their "
+     "delta-dependent stiffness and the projection onto the tangent plane (neither work nor sliding)"},
+    {"integration_residual", "1",
+     "(work_walls - change of (E_N + kinetic) - dissipated_damping - absorbed_tangential) / scale: the time "
+     "integration error of the energy balance"},
 }};
 
 

@@ -29,6 +29,7 @@ struct StepTally {
   // every step
   double e_damping = 0;          // J dissipated by normal damping over this step
   double e_friction = 0;         // J dissipated by sliding over this step
+  double e_tangential = 0;       // J absorbed by tangential forces over this step, -F_T . v_T dt
   double max_sqrt_dr = 0;        // largest sqrt(delta R_ij), m (stiffness and damping follow)
   double max_overlap_ratio = 0;  // largest delta / min(R_i, R_j)
   std::uint32_t worst_i = 0, worst_j = 0;  // pair of the largest overlap ratio
@@ -105,6 +106,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         const Vec3 tq = -g.n.cross(res.f_t);
         ti += ri * tq;
         t[j] += rj * tq;
+        tally.e_tangential -= res.f_t.dot(g.v_t) * dt_history;
       }
       tally.e_damping += res.p_damping * dt_history;
       tally.e_friction += res.e_friction;
@@ -147,6 +149,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
 inline void merge_tally(StepTally& into, const StepTally& a) {
   into.e_damping += a.e_damping;
   into.e_friction += a.e_friction;
+  into.e_tangential += a.e_tangential;
   into.n_clamped += a.n_clamped;
   into.max_sqrt_dr = std::max(into.max_sqrt_dr, a.max_sqrt_dr);
   if (a.max_overlap_ratio > into.max_overlap_ratio) {

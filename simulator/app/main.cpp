@@ -17,9 +17,11 @@ int main(int argc, char** argv) {
     const double per_strain = s.shear_strain > 0 ? s.shear_seconds / s.shear_strain : 0.0;
     std::fprintf(stderr,
                  "shearsim: %lld steps, strain %.4f, wall time %.1f s (shear stage: %.1f s per unit strain), "
-                 "%lld neighbour builds, energy residual %.3e; record %s, checkpoint %s\n",
+                 "%lld neighbour builds; energy audit: residual %.3e (SPEC), %.3e (closed, integration error), "
+                 "tangential stiffness/projection term %.4g J; record %s, checkpoint %s\n",
                  static_cast<long long>(s.steps), s.strain, s.wall_seconds, per_strain,
-                 static_cast<long long>(s.neighbour_builds), s.energy_residual, s.config.output.c_str(),
+                 static_cast<long long>(s.neighbour_builds), s.energy_residual, s.integration_residual,
+                 s.tangential_other, s.config.output.c_str(),
                  s.config.checkpoint.c_str());
     return 0;
   } catch (const std::invalid_argument& e) {

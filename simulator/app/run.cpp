@@ -122,10 +122,10 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     engine->tally = t;
     const Energies en = Recorder::energies(*engine);
     engine->tally = keep;
-    const Audit& a = rs.audit;
-    const double e = en.e_n + en.e_t + en.e_k - a.e_ref;
-    const double scale = std::max({std::abs(a.work_walls), std::abs(e) + a.diss_damping + a.diss_friction, 1e-300});
-    summary.energy_residual = (a.work_walls - e - a.diss_damping - a.diss_friction) / scale;
+    const AuditBalance b = balance(rs.audit, en);
+    summary.energy_residual = b.spec_residual;
+    summary.integration_residual = b.integration_residual;
+    summary.tangential_other = b.tangential_other;
   }
   return summary;
 }

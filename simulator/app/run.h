@@ -14,7 +14,9 @@ struct RunSummary {
   double wall_seconds = 0;
   double shear_seconds = 0;  // of which in the shear stage
   double shear_strain = 0;   // strain sheared in the shear stage by this process
-  double energy_residual = 0;  // of the last sample, NaN if none
+  double energy_residual = 0;       // SPEC's audit residual of the final state
+  double integration_residual = 0;  // closed balance (integration error alone)
+  double tangential_other = 0;      // J, see formats::kObservables
   std::int64_t neighbour_builds = 0;
   Config config;
 };

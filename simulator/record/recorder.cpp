@@ -9,12 +9,13 @@
 namespace sim {
 
 std::vector<double> Audit::pack() const {
-  return {work_walls, diss_damping, diss_friction, e_ref, prev_power, max_sqrt_dr, max_overlap, n_clamped,
-          segment_strain0, e_ref_set ? 1.0 : 0.0};
+  return {work_walls,  diss_damping, diss_friction,   e_ref,
+          prev_power,  max_sqrt_dr,  max_overlap,     n_clamped,
+          segment_strain0, e_ref_set ? 1.0 : 0.0, absorbed_tangential, e_t_ref};
 }
 
 void Audit::unpack(const std::vector<double>& a) {
-  if (a.size() != 10) throw std::runtime_error("checkpoint accumulators: expected 10 values, found " + std::to_string(a.size()));
+  if (a.size() != 12) throw std::runtime_error("checkpoint accumulators: expected 12 values, found " + std::to_string(a.size()));
   work_walls = a[0];
   diss_damping = a[1];
   diss_friction = a[2];
@@ -25,6 +26,20 @@ void Audit::unpack(const std::vector<double>& a) {
   n_clamped = a[7];
   segment_strain0 = a[8];
   e_ref_set = a[9] != 0.0;
+  absorbed_tangential = a[10];
+  e_t_ref = a[11];
+}
+
+AuditBalance balance(const Audit& a, const Energies& en) {
+  AuditBalance b;
+  const double d_total = en.e_n + en.e_t + en.e_k - a.e_ref;
+  const double d_t = en.e_t - a.e_t_ref;
+  const double dissipated = a.diss_damping + a.diss_friction;
+  const double scale = std::max({std::abs(a.work_walls), std::abs(d_total) + dissipated, 1e-300});
+  b.spec_residual = (a.work_walls - d_total - dissipated) / scale;
+  b.tangential_other = a.absorbed_tangential - d_t - a.diss_friction;
+  b.integration_residual = (a.work_walls - (d_total - d_t) - a.diss_damping - a.absorbed_tangential) / scale;
+  return b;
 }
 
 Recorder::Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer)
@@ -60,6 +75,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
   a.prev_power = power;
   a.diss_damping += t.e_damping;
   a.diss_friction += t.e_friction;
+  a.absorbed_tangential += t.e_tangential;
   a.max_sqrt_dr = std::max(a.max_sqrt_dr, t.max_sqrt_dr);
   a.max_overlap = std::max(a.max_overlap, t.max_overlap_ratio);
   a.n_clamped += static_cast<double>(t.n_clamped);
@@ -71,6 +87,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     const double etot = en.e_n + en.e_t + en.e_k;
     if (!a.e_ref_set) {
       a.e_ref = etot;
+      a.e_t_ref = en.e_t;
       a.e_ref_set = true;
     }
     const double area = e.box.lx * e.box.ly;
@@ -108,10 +125,11 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     row[kWorkWalls] = a.work_walls;
     row[kDissDamping] = a.diss_damping;
     row[kDissFriction] = a.diss_friction;
-    const double lhs = a.work_walls;
-    const double rhs = (etot - a.e_ref) + a.diss_damping + a.diss_friction;
-    const double scale = std::max({std::abs(lhs), std::abs(etot - a.e_ref) + a.diss_damping + a.diss_friction, 1e-300});
-    row[kEnergyResidual] = (lhs - rhs) / scale;
+    const AuditBalance b = balance(a, en);
+    row[kEnergyResidual] = b.spec_residual;
+    row[kAbsorbedTangential] = a.absorbed_tangential;
+    row[kTangentialOther] = b.tangential_other;
+    row[kIntegrationResidual] = b.integration_residual;
     m_writer->append_sample(step, e.time, row, stage);
     a.max_sqrt_dr = a.max_overlap = a.n_clamped = 0;
   }

@@ -4,9 +4,14 @@
 //   W   += dt (P_n + P_{n+1}) / 2,  P = sum over wall spheres of (-F_on_wall) . v_wall
 //   D_d += sum over contacts of (F_N - F_el) ddelta/dt dt        (normal damping)
 //   D_f += sum over sliding contacts of mu|F_N| |xi_trial - xi|  (friction)
+//   A_T += sum over contacts of -F_T . v_T dt                     (absorbed tangentially)
 // and keeps running maxima for the stability columns. On sample steps it writes one row of
-// formats::kObservables, with residual = (W - (E - E_ref) - D_d - D_f) / scale, E the elastic
-// (normal + tangential spring) plus kinetic energy. It calls formats/, never HDF5.
+// formats::kObservables with two residuals:
+//   SPEC's   (W - d(E_N + E_T + K) - D_d - D_f) / scale   (section 6)
+//   closed   (W - d(E_N + K) - D_d - A_T) / scale         (time-integration error alone)
+// and their difference A_T - dE_T - D_f (tangential_other): what the tangential springs gain
+// or lose through their delta-dependent stiffness K_T sqrt(R delta) and the projection of xi,
+// which is neither work nor sliding. It calls formats/, never HDF5.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +30,7 @@ struct Audit {
   double work_walls = 0;
   double diss_damping = 0;
   double diss_friction = 0;
+  double absorbed_tangential = 0;
   double e_ref = 0;          // elastic + kinetic energy when the record started
   double prev_power = 0;     // wall power of the previous step (trapezoid rule)
   double max_sqrt_dr = 0;    // running maxima since the previous sample
@@ -32,6 +38,7 @@ struct Audit {
   double n_clamped = 0;
   double segment_strain0 = 0;
   bool e_ref_set = false;
+  double e_t_ref = 0;        // tangential spring energy when the record started
 
   std::vector<double> pack() const;
   void unpack(const std::vector<double>& a);
@@ -40,6 +47,14 @@ struct Audit {
 struct Energies {
   double e_n = 0, e_t = 0, e_k = 0;
 };
+
+// The audit's derived numbers for the current energies.
+struct AuditBalance {
+  double spec_residual = 0;         // SPEC section 6 residual
+  double tangential_other = 0;      // J
+  double integration_residual = 0;  // closed balance
+};
+AuditBalance balance(const Audit& a, const Energies& en);
 
 class Recorder {
  public:

@@ -165,3 +165,43 @@ TEST(Engine, StopsWhenTheOverlapBoundIsPassed) {
     EXPECT_NE(m.find("id 1"), std::string::npos) << m;
   }
 }
+
+TEST(HeadOn, ObliqueFrictionalCollisionEnergyBalanceCloses) {
+  // kinetic energy lost = damping dissipation + work absorbed by the tangential forces, up to
+  // the time-integration error, which must shrink with dt
+  for (double tau : {0.0, 1e-3}) {
+    double previous = 0;
+    for (double dt : {4e-7, 1e-7}) {
+      auto e = head_on(0.05, tau, dt, "ch");
+      e->p.w[0] = Vec3(0, 0, 30.0);
+      e->p.x[1].y() += 0.004;
+      e->setup_forces();
+      auto kin = [&] {
+        double k = 0;
+        for (std::size_t i = 0; i < 2; ++i)
+          k += 0.5 * e->p.mass[i] * e->p.v[i].squaredNorm() + 0.5 * e->p.w[i].squaredNorm() / e->p.inv_inertia[i];
+        return k;
+      };
+      const double k0 = kin();
+      double damp = 0, absorbed = 0, fric = 0;
+      bool touched = false;
+      for (int s = 0; s < 2000000; ++s) {
+        e->step(true, nullptr);
+        damp += e->tally.e_damping;
+        absorbed += e->tally.e_tangential;
+        fric += e->tally.e_friction;
+        touched |= e->tally.n_contacts > 0;
+        if (touched && e->tally.n_contacts == 0) break;
+      }
+      ASSERT_TRUE(touched);
+      ASSERT_EQ(e->tally.n_contacts, 0);
+      EXPECT_GT(fric, 0.0);  // it slid
+      const double residual = (k0 - kin() - damp - absorbed) / k0;
+      std::printf("tau %g dt %g: kinetic lost %.6e J, damping %.6e J, tangential %.6e J (sliding %.6e J), residual %.3e\n",
+                  tau, dt, k0 - kin(), damp, absorbed, fric, residual);
+      EXPECT_LT(std::abs(residual), 2e-4);
+      if (previous != 0) EXPECT_LT(std::abs(residual), 0.5 * std::abs(previous));  // converges with dt
+      previous = residual;
+    }
+  }
+}
