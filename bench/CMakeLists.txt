@@ -1,7 +1,6 @@
 # Benchmarks, run on demand (never by CTest).
 add_executable(bench_paper bench_paper.cpp)
 target_link_libraries(bench_paper PRIVATE simcore)
-target_compile_definitions(bench_paper PRIVATE SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(OpenMP_CXX_FOUND)
   target_link_libraries(bench_paper PRIVATE OpenMP::OpenMP_CXX)
 endif()

@@ -6,10 +6,11 @@ add_library(simcore STATIC
   record/recorder.cpp
   app/config.cpp
   app/run.cpp
+  app/accuracy.cpp
   start_file.cpp)
 target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options)
-target_compile_definitions(simcore PUBLIC CODE_VERSION="${CODE_VERSION}")
+target_compile_definitions(simcore PUBLIC CODE_VERSION="${CODE_VERSION}" SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(OpenMP_CXX_FOUND)
   target_link_libraries(simcore PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -29,8 +29,8 @@ class EngineImpl final : public Engine {
   void setup_forces() override {
     sync_wall_velocities(p, walls);
     list.build(p, box);
-    compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, &m_scratch, n_threads);
-    check_step();
+    compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+    check_step(true);
   }
 
   void step(bool do_tally, ContactSink* sink) override {
@@ -38,12 +38,12 @@ class EngineImpl final : public Engine {
     move_walls(p, walls, dt);
     if (list.needs_rebuild(p)) list.build(p, box);
     if (do_tally)
-      compute_forces<true>(m_law, p, list, dt, tally, sink, &m_scratch, n_threads);
+      compute_forces<true>(m_law, p, list, dt, tally, sink, m_s_sum, &m_scratch, n_threads);
     else
-      compute_forces<false>(m_law, p, list, dt, tally, nullptr, &m_scratch, n_threads);
+      compute_forces<false>(m_law, p, list, dt, tally, nullptr, m_s_sum, &m_scratch, n_threads);
     ++step_count;
     time += dt;
-    check_step();
+    check_step(do_tally);
     second_half(p, dt);
   }
 
@@ -51,7 +51,8 @@ class EngineImpl final : public Engine {
     // Evaluate on copies so that nothing of the state changes.
     Particles copy = p;
     VerletList l = list;
-    compute_forces<true>(m_law, copy, l, 0.0, t, &sink, &m_scratch, n_threads);
+    std::vector<double> s_sum;
+    compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum, &m_scratch, n_threads);
   }
 
  private:
@@ -89,16 +90,35 @@ Engine::Engine(Particles p_in, Box box_in, Walls walls_in, double dt_in, double 
                                 fmt(dt / margin) + " s");
 }
 
-double Engine::stability_margin(double sqrt_dr) const {
-  const double k = 1.5 * contact.k_n * sqrt_dr;
-  const double c = contact.k_n * contact.tau * sqrt_dr;
+namespace {
+// dt sqrt(k/m) / (2 (sqrt(1+z^2) - z)), z = c / (2 sqrt(k m)), with k and c of sqrt_dr.
+double margin_of(double dt, double k_n, double tau, double sqrt_dr, double m) {
+  const double k = 1.5 * k_n * sqrt_dr;
+  const double c = k_n * tau * sqrt_dr;
   if (k <= 0) return 0.0;
-  const double omega = std::sqrt(k / m_m_pair);
-  const double z = c / (2.0 * std::sqrt(k * m_m_pair));
+  const double omega = std::sqrt(k / m);
+  const double z = c / (2.0 * std::sqrt(k * m));
   return dt * omega / (2.0 * (std::sqrt(1.0 + z * z) - z));
 }
+}  // namespace
 
-void Engine::check_step() const {
+double Engine::stability_margin(double sqrt_dr) const {
+  return margin_of(dt, contact.k_n, contact.tau, sqrt_dr, m_m_pair);
+}
+
+double Engine::particle_stability_margin(std::size_t* worst) const {
+  double best = 0;
+  for (std::size_t i = 0; i < p.n_mobile && i < m_s_sum.size(); ++i) {
+    const double m = margin_of(dt, contact.k_n, contact.tau, m_s_sum[i], p.mass[i]);
+    if (m > best) {
+      best = m;
+      if (worst) *worst = i;
+    }
+  }
+  return best;
+}
+
+void Engine::check_step(bool tallied) {
   double sum = 0;
   for (std::size_t i = 0; i < p.n_mobile; ++i) sum += p.f[i].squaredNorm() + p.t[i].squaredNorm();
   if (!std::isfinite(sum)) {
@@ -113,6 +133,17 @@ void Engine::check_step() const {
                          std::to_string(p.id[tally.worst_i]) + " and id " + std::to_string(p.id[tally.worst_j]) +
                          " overlap by delta/min(R) = " + fmt(tally.max_overlap_ratio) +
                          " > limits.max_overlap_ratio = " + fmt(max_overlap_ratio));
+  if (tallied) {
+    std::size_t worst = 0;
+    last_particle_margin = particle_stability_margin(&worst);
+    if (last_particle_margin > 1.0)
+      throw NumericalError("time step past the stability limit of the contact network at step " +
+                           std::to_string(step_count) + ": sphere id " + std::to_string(p.id[worst]) +
+                           " has summed contact stiffness " + fmt(1.5 * contact.k_n * m_s_sum[worst]) +
+                           " N/m and damping " + fmt(contact.k_n * contact.tau * m_s_sum[worst]) +
+                           " kg/s, margin " + fmt(last_particle_margin) + " > 1 at dt = " + fmt(dt) +
+                           " s; choose integration.dt < " + fmt(dt / last_particle_margin) + " s");
+  }
   const double margin = stability_margin(tally.max_sqrt_dr);
   if (margin > 1.0)
     throw NumericalError("time step past the stability limit at step " + std::to_string(step_count) +

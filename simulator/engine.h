@@ -7,6 +7,11 @@
 //   - the explicit stability limit  dt sqrt(k/m_ij) <= 2 (sqrt(1+z^2) - z),
 //     k = 1.5 K_N sqrt(R_ij delta), c = K_N tau sqrt(R_ij delta), z = c / (2 sqrt(k m_ij)),
 //     at the stiffest contact, with m_ij the smallest pair mass (SPEC section 2);
+//   - on tally steps, the same limit for each mobile sphere against all its contacts at once,
+//     k_i = 1.5 K_N sum sqrt(R_ij delta), c_i = K_N tau sum sqrt(R_ij delta), with its own mass
+//     m_i (the network is stiffer than its stiffest contact: a sphere with n contacts feels
+//     their sum, and the single-contact criterion alone let an over-damped run oscillate
+//     from step to step without ever tripping);
 //   - the overlap bound delta / min(R_i, R_j) <= limits.max_overlap_ratio;
 //   - that the summed force is finite.
 // A violation throws NumericalError naming the step, the spheres and the values.
@@ -54,6 +59,9 @@ class Engine {
 
   // Stability margin (< 1 is stable) of a contact with sqrt(R_ij delta) = sqrt_dr.
   double stability_margin(double sqrt_dr) const;
+  // Largest per-sphere margin of the last tallied evaluation (summed contacts, own mass).
+  double particle_stability_margin(std::size_t* worst = nullptr) const;
+  double last_particle_margin = 0;
   // Largest sqrt(R_ij delta) met by any contact within the overlap bound.
   double bound_sqrt_dr() const { return m_bound_sqrt_dr; }
   double smallest_pair_mass() const { return m_m_pair; }
@@ -72,7 +80,8 @@ class Engine {
   int n_threads = 1;
 
  protected:
-  void check_step() const;
+  void check_step(bool tallied);
+  std::vector<double> m_s_sum;  // per-sphere sum of sqrt(delta R_ij), tally steps
 
  private:
   double m_m_pair = 0;

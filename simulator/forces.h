@@ -52,6 +52,7 @@ struct ContactSink {
 // Per-thread force buffers of the threaded force loop (kept between steps).
 struct ForceScratch {
   std::vector<std::vector<Vec3>> f, t;
+  std::vector<std::vector<double>> s;  // per-sphere sums of sqrt(delta R_ij), tally steps
   std::vector<StepTally> tally;
   std::vector<ContactSink> sink;
 };
@@ -61,7 +62,7 @@ struct ForceScratch {
 // step, 0 for the set-up evaluation (as LAMMPS's setup leaves histories untouched).
 template <bool kTally, class Law>
 void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt_history, std::size_t i_begin,
-                 std::size_t i_end, Vec3* f, Vec3* t, StepTally& tally_out, ContactSink* sink) {
+                 std::size_t i_end, Vec3* f, Vec3* t, double* s_sum, StepTally& tally_out, ContactSink* sink) {
   // Accumulate on the stack: threads' tallies sit side by side in memory (false sharing).
   StepTally tally{};
   using contact::Geometry;
@@ -119,6 +120,10 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         tally.worst_j = j;
       }
       if constexpr (kTally) {
+        // per-sphere sums for the many-contact stability margin (stiffness and damping of a
+        // contact are both proportional to sqrt(delta R_ij))
+        s_sum[i] += g.sqrt_dr;
+        s_sum[j] += g.sqrt_dr;
         const double e_n = law.normal.energy(g);
         ++tally.n_contacts;
         tally.n_wall_contacts += (j >= n_mob);
@@ -178,22 +183,26 @@ inline std::size_t thread_range_begin(std::size_t n, std::size_t th, std::size_t
 // ranges of about equal work, one per thread, each adding into its own buffers, which are then
 // summed in thread order: the result depends on the thread count but not on the skin, the
 // list or timing.
+// On tally steps s_sum (resized to the sphere count) receives each sphere's sum of
+// sqrt(delta R_ij) over its contacts.
 template <bool kTally, class Law>
 void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_history, StepTally& tally,
-                    ContactSink* sink, ForceScratch* scratch = nullptr, int n_threads = 1) {
+                    ContactSink* sink, std::vector<double>& s_sum, ForceScratch* scratch = nullptr, int n_threads = 1) {
   const std::size_t n = p.size();
   for (std::size_t k = 0; k < n; ++k) {
     p.f[k].setZero();
     p.t[k].setZero();
   }
+  if constexpr (kTally) s_sum.assign(n, 0.0);
   tally = StepTally{};
   if (n_threads <= 1 || scratch == nullptr) {
-    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), tally, sink);
+    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), s_sum.data(), tally, sink);
     return;
   }
   const auto nt = static_cast<std::size_t>(n_threads);
   scratch->f.resize(nt);
   scratch->t.resize(nt);
+  scratch->s.resize(nt);
   scratch->tally.assign(nt, StepTally{});
   scratch->sink.resize(nt);
 #pragma omp parallel num_threads(n_threads)
@@ -213,7 +222,9 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
       scratch->sink[th].clear();
       my_sink = &scratch->sink[th];
     }
-    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), scratch->tally[th], my_sink);
+    auto& sb = scratch->s[th];
+    if constexpr (kTally) sb.assign(n, 0.0);
+    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), sb.data(), scratch->tally[th], my_sink);
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < n; ++k) {
@@ -224,6 +235,11 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
       }
       p.f[k] = fs;
       p.t[k] = ts;
+      if constexpr (kTally) {
+        double ss = 0;
+        for (std::size_t u = 0; u < nt; ++u) ss += scratch->s[u][k];
+        s_sum[k] = ss;
+      }
     }
   }
   for (std::size_t u = 0; u < nt; ++u) {

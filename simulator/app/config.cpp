@@ -48,6 +48,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"protocol.seed", &c.seed, "1", "any", "seed of the random placement"},
       {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]", "packing fraction of the oversized placement box"},
       {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
+      {"protocol.compress_model", &c.compress_model, "", "'' | ch | sh | frictionless",
+       "contact law during the compression ('' = contact.model); frictionless packs denser before jamming"},
       {"protocol.relax_time", &c.relax_time, "s", ">= 0", "rest at Z0 after compressing"},
       {"protocol.decorrelate_cycles", &c.decorrelate_cycles, "1", ">= 0", "dilate-shear-compress cycles before the shear"},
       {"protocol.decorrelate_strain", &c.decorrelate_strain, "1", "> 0", "shear strain of one cycle"},
@@ -58,6 +60,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"integration.dt_prepare", &c.dt_prepare, "s", ">= 0 (0: = dt)", "time step of the preparation stages"},
       {"neighbour.skin", &c.skin, "m", "> 0", "Verlet skin"},
       {"limits.max_overlap_ratio", &c.max_overlap_ratio, "1", "(0, 1)", "stop when delta / min(R) exceeds it"},
+      {"limits.monitor_every", &c.monitor_every, "steps", ">= 1",
+       "interval of the contact-network stability check (summed stiffness and damping per sphere)"},
       {"output.file", &c.output, "", "path", "HDF5 record"},
       {"output.sample_every", &c.sample_every, "steps", ">= 0 (0: none)", "interval of the time series"},
       {"output.snapshot_every", &c.snapshot_every, "steps", ">= 0 (0: none)", "interval of full snapshots"},
@@ -239,6 +243,9 @@ void validate(Config& c) {
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
+  if (!c.compress_model.empty() && c.compress_model != "ch" && c.compress_model != "sh" &&
+      c.compress_model != "frictionless")
+    bad("protocol.compress_model", "empty or one of ch, sh, frictionless", "'" + c.compress_model + "'");
   require(c.relax_time >= 0, "protocol.relax_time", ">= 0 s", c.relax_time);
   if (c.decorrelate_cycles < 0) bad("protocol.decorrelate_cycles", ">= 0", std::to_string(c.decorrelate_cycles));
   require(c.decorrelate_strain > 0, "protocol.decorrelate_strain", "> 0", c.decorrelate_strain);
@@ -251,6 +258,7 @@ void validate(Config& c) {
   if (c.dt_prepare == 0) c.dt_prepare = c.dt;
   require(c.skin > 0, "neighbour.skin", "> 0 m", c.skin);
   require(c.max_overlap_ratio > 0 && c.max_overlap_ratio < 1, "limits.max_overlap_ratio", "in (0, 1)", c.max_overlap_ratio);
+  if (c.monitor_every < 1) bad("limits.monitor_every", ">= 1 steps", std::to_string(c.monitor_every));
   if (c.sample_every < 0) bad("output.sample_every", ">= 0 steps", std::to_string(c.sample_every));
   if (c.snapshot_every < 0) bad("output.snapshot_every", ">= 0 steps", std::to_string(c.snapshot_every));
   if (c.checkpoint_every < 0) bad("output.checkpoint_every", ">= 0 steps", std::to_string(c.checkpoint_every));
@@ -270,7 +278,7 @@ void validate(Config& c) {
       bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
     c.shear_rate = c.wall_speed / c.z0;
   }
-  if (c.contact.model == "sh" && c.start_file.empty()) {
+  if ((c.contact.model == "sh" || c.compress_model == "sh") && c.start_file.empty()) {
     if (c.slipperiness > 0)
       c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
     require(c.contact.v_c > 0, "contact.v_c", "> 0 m/s for the sh model (or set contact.slipperiness > 0)", c.contact.v_c);

@@ -2,12 +2,24 @@
 // 3 file error, 4 numerical trouble (the message names the checkpoint to inspect), 1 other.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "formats/record.h"
+#include "simulator/app/accuracy.h"
 #include "simulator/app/run.h"
 
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string(argv[1]) == "accuracy") {
+      bool help = false;
+      std::string text;
+      const sim::AccuracyOptions o = sim::parse_accuracy_options(argc - 1, argv + 1, &help, &text);
+      if (help) {
+        std::printf("%s\n", text.c_str());
+        return 0;
+      }
+      return sim::run_accuracy(o);
+    }
     const sim::Cli cli = sim::parse_command_line(argc, argv);
     if (cli.help) {
       std::printf("%s\n", cli.help_text.c_str());

@@ -38,6 +38,12 @@ formats::RecordHeader make_header(const Config& c, const std::string& ini, const
 
 }  // namespace
 
+Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini) {
+  Config c = parse_ini_text(config_text, overrides, ini);
+  if (!c.start_file.empty()) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
+  return c;
+}
+
 RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   const auto t0 = std::chrono::steady_clock::now();
   RunSummary summary;
@@ -50,9 +56,8 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   Rng rng(0);
   if (!cli.resume.empty()) {
     const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
-    c = parse_ini_text(ck.config_text, split_lines(cli.resolved_ini), &ini);
+    c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &ini);
     generated = c.start_file.empty();
-    if (!generated) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
     Particles p;
     Box box;
     Walls walls;
@@ -98,13 +103,14 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   io.config_text = ini;
   io.checkpoint_path = c.checkpoint;
   io.checkpoint_every = c.checkpoint_every;
+  io.monitor_every = c.monitor_every;
   io.progress_seconds = c.progress_seconds;
   io.rng = &rng;
   io.stop_after_segment = hooks.stop_after_segment;
   io.stop_at_step = hooks.stop_at_step;
   const std::int64_t step0 = engine->step_count;
   const double strain0 = rs.strain;
-  run_protocol(*engine, segments, rs, *rec, io);
+  run_protocol(engine, segments, rs, *rec, io);
   rec->flush();
   summary.steps = engine->step_count - step0;
   summary.strain = rs.strain - strain0;

@@ -27,6 +27,10 @@ struct RunHooks {
   std::int64_t stop_at_step = -1;
 };
 
+// The configuration a checkpoint was written with, plus overrides ("section.key=value"); for
+// runs started from a file, Z0, phi and Vc are derived from that file again.
+Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini);
+
 // Runs (or resumes) the run described by cli.
 RunSummary run_simulation(const Cli& cli, const RunHooks& hooks = {});
 

@@ -38,7 +38,8 @@ std::string duration(double s) {
 std::vector<Segment> plan_segments(const Config& c, bool generated) {
   std::vector<Segment> s;
   if (generated) {
-    s.push_back({"compress", kStageCompress, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0});
+    s.push_back({"compress", kStageCompress, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0,
+                 c.compress_model});
     if (c.relax_time > 0)
       s.push_back({"relax", kStageRelax, c.dt_prepare, 0, 0, Segment::End::kSteps, 0,
                    static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9))});
@@ -61,12 +62,33 @@ void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const
                                                 rs.segment, rs.segment_step, rs.strain, rs.audit));
 }
 
-void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs, Recorder& rec, const RunIo& io) {
+std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& cp) {
+  const formats::CheckpointData ck = to_checkpoint(e, "", "", 0, 0, 0, Audit{});
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(ck, p, box, w);
+  auto n = make_engine(std::move(p), box, w, e.dt, e.list.skin(), e.max_overlap_ratio, cp);
+  n->n_threads = e.n_threads;
+  restore_engine(*n, ck);
+  n->walls = e.walls;
+  n->tally = e.tally;
+  n->last_particle_margin = e.last_particle_margin;
+  return n;
+}
+
+void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& segments, RunState& rs, Recorder& rec,
+                  const RunIo& io) {
   using clock = std::chrono::steady_clock;
   ContactSink sink;
   auto last_report = clock::now();
+  const ContactParams scene_law = engine->contact;
   for (; rs.segment < static_cast<std::int32_t>(segments.size()); ++rs.segment, rs.segment_step = 0) {
     const Segment& seg = segments[static_cast<std::size_t>(rs.segment)];
+    ContactParams law = scene_law;
+    if (!seg.model.empty()) law.model = seg.model;
+    if (law.model != engine->contact.model) engine = with_contact_law(*engine, law);
+    Engine& e = *engine;
     e.dt = seg.dt;
     e.walls.top_vz = seg.top_vz;
     e.walls.bottom_vx = -0.5 * seg.wall_u;
@@ -86,7 +108,7 @@ void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs,
           e.walls.top_vz = std::abs(left) <= std::abs(seg.top_vz) * e.dt ? left / e.dt : std::copysign(std::abs(seg.top_vz), left);
         }
         const std::int64_t next = e.step_count + 1;
-        const bool tally = rec.wants_tally(next);
+        const bool tally = rec.wants_tally(next) || next % io.monitor_every == 0;
         const bool snap = rec.wants_snapshot(next);
         if (snap) sink.clear();
         e.step(tally, snap ? &sink : nullptr);

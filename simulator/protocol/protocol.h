@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct Segment {
   End end = End::kSteps;
   double target_z = 0;   // m, kReachZ
   std::int64_t n_steps = 0;  // kSteps
+  std::string model;     // contact law of this segment ("" = the scene's contact.model)
 };
 
 std::vector<Segment> plan_segments(const Config& c, bool generated);
@@ -57,6 +59,7 @@ struct RunIo {
   std::string config_text;
   std::string checkpoint_path;
   std::int64_t checkpoint_every = 0;
+  std::int64_t monitor_every = 100;  // a tallied step at least this often (stability check)
   double progress_seconds = 10;
   Rng* rng = nullptr;
   // Test hooks: end the run after a segment's checkpoint when this returns true, or right
@@ -67,7 +70,13 @@ struct RunIo {
 
 // Runs the segments from rs onwards. On NumericalError writes the current state to
 // "<checkpoint>.failed.h5" (if it is finite) and rethrows with the paths in the message.
-void run_protocol(Engine& e, const std::vector<Segment>& segments, RunState& rs, Recorder& rec, const RunIo& io);
+// The engine is replaced when a segment asks for another contact law (protocol.compress_model).
+void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& segments, RunState& rs, Recorder& rec,
+                  const RunIo& io);
+
+// The same state (positions, velocities, forces, histories, walls, counters) under another
+// contact law; histories the new law does not keep are dropped, missing ones start at zero.
+std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& cp);
 
 // Writes a checkpoint of the current state.
 void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const std::string& path);

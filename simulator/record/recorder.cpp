@@ -43,13 +43,7 @@ AuditBalance balance(const Audit& a, const Energies& en) {
 }
 
 Recorder::Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer)
-    : m_config(c), m_writer(std::move(writer)), m_sample_every(c.sample_every), m_snapshot_every(c.snapshot_every) {
-  // Material density: mobile mass over mobile volume (both sizes carry the same mass).
-  const double pi = 3.14159265358979323846;
-  const double vol = pi / 6.0 * std::pow(c.d, 3) *
-                     (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
-  m_rho_s = vol > 0 ? static_cast<double>(c.n_small + c.n_large) * c.mass / vol : 0.0;
-}
+    : m_config(c), m_writer(std::move(writer)), m_sample_every(c.sample_every), m_snapshot_every(c.snapshot_every) {}
 
 Energies Recorder::energies(const Engine& e) {
   Energies en;
@@ -67,6 +61,59 @@ double Recorder::wall_power(const Engine& e) {
   return pw;
 }
 
+void sample_row(const Engine& e, const Audit& a, double strain, double shear_rate, double d, double* row) {
+  using namespace formats;
+  const StepTally& t = e.tally;
+  const Particles& p = e.p;
+  const Energies en = Recorder::energies(e);
+  const double area = e.box.lx * e.box.ly;
+  const double volume = area * e.walls.top_z;
+  Vec3 fb = Vec3::Zero(), ft = Vec3::Zero();
+  for (std::size_t k = p.n_mobile; k < p.size(); ++k) (p.is_top(k) ? ft : fb) += p.f[k];
+  // material density: mobile mass over mobile volume
+  double mass = 0, vol = 0;
+  for (std::size_t i = 0; i < p.n_mobile; ++i) {
+    mass += p.mass[i];
+    vol += 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
+  }
+  const double rho_s = mass / vol;
+  row[kStrain] = strain;
+  row[kNC] = static_cast<double>(2 * t.n_contacts - t.n_wall_contacts) / static_cast<double>(p.n_mobile);
+  row[kRhoEE] = en.e_n / volume;
+  row[kRhoET] = en.e_t / volume;
+  row[kRhoK] = en.e_k / volume;
+  row[kNContacts] = static_cast<double>(t.n_contacts);
+  row[kFracSliding] = t.n_contacts ? static_cast<double>(t.n_sliding) / static_cast<double>(t.n_contacts) : 0.0;
+  row[kMeanMu] = t.n_contacts ? t.sum_mu / static_cast<double>(t.n_contacts) : 0.0;
+  row[kBottomFx] = fb.x();
+  row[kBottomFy] = fb.y();
+  row[kBottomFz] = fb.z();
+  row[kTopFx] = ft.x();
+  row[kTopFy] = ft.y();
+  row[kTopFz] = ft.z();
+  row[kShearStress] = (fb.x() - ft.x()) / (2 * area);
+  row[kNormalStress] = (ft.z() - fb.z()) / (2 * area);
+  const double pressure = row[kNormalStress];
+  row[kInertiaNumber] = shear_rate == 0 ? 0.0
+                        : pressure > 0  ? shear_rate * d / std::sqrt(pressure / rho_s)
+                                        : std::numeric_limits<double>::infinity();
+  row[kTopWallZ] = e.walls.top_z;
+  row[kMaxOverlapRatio] = a.max_overlap;
+  row[kMaxStiffness] = 1.5 * e.contact.k_n * a.max_sqrt_dr;
+  row[kMaxDamping] = e.contact.k_n * e.contact.tau * a.max_sqrt_dr;
+  row[kStabilityMargin] = e.stability_margin(a.max_sqrt_dr);
+  row[kNDampingClamped] = a.n_clamped;
+  row[kWorkWalls] = a.work_walls;
+  row[kDissDamping] = a.diss_damping;
+  row[kDissFriction] = a.diss_friction;
+  const AuditBalance b = balance(a, en);
+  row[kEnergyResidual] = b.spec_residual;
+  row[kAbsorbedTangential] = a.absorbed_tangential;
+  row[kTangentialOther] = b.tangential_other;
+  row[kIntegrationResidual] = b.integration_residual;
+  row[kParticleStabilityMargin] = e.last_particle_margin;
+}
+
 void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double strain, double shear_rate,
                           const ContactSink* sink) {
   const StepTally& t = e.tally;
@@ -80,60 +127,20 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
   a.max_overlap = std::max(a.max_overlap, t.max_overlap_ratio);
   a.n_clamped += static_cast<double>(t.n_clamped);
   const std::int64_t step = e.step_count;
-  if (!m_writer) return;
   if (wants_sample(step)) {
-    const Particles& p = e.p;
-    const Energies en = energies(e);
-    const double etot = en.e_n + en.e_t + en.e_k;
     if (!a.e_ref_set) {
-      a.e_ref = etot;
+      const Energies en = energies(e);
+      a.e_ref = en.e_n + en.e_t + en.e_k;
       a.e_t_ref = en.e_t;
       a.e_ref_set = true;
     }
-    const double area = e.box.lx * e.box.ly;
-    const double volume = area * e.walls.top_z;
-    Vec3 fb = Vec3::Zero(), ft = Vec3::Zero();
-    for (std::size_t k = p.n_mobile; k < p.size(); ++k) (p.is_top(k) ? ft : fb) += p.f[k];
     double row[formats::kObsCount];
-    using namespace formats;
-    row[kStrain] = strain;
-    row[kNC] = static_cast<double>(2 * t.n_contacts - t.n_wall_contacts) / static_cast<double>(p.n_mobile);
-    row[kRhoEE] = en.e_n / volume;
-    row[kRhoET] = en.e_t / volume;
-    row[kRhoK] = en.e_k / volume;
-    row[kNContacts] = static_cast<double>(t.n_contacts);
-    row[kFracSliding] = t.n_contacts ? static_cast<double>(t.n_sliding) / static_cast<double>(t.n_contacts) : 0.0;
-    row[kMeanMu] = t.n_contacts ? t.sum_mu / static_cast<double>(t.n_contacts) : 0.0;
-    row[kBottomFx] = fb.x();
-    row[kBottomFy] = fb.y();
-    row[kBottomFz] = fb.z();
-    row[kTopFx] = ft.x();
-    row[kTopFy] = ft.y();
-    row[kTopFz] = ft.z();
-    row[kShearStress] = (fb.x() - ft.x()) / (2 * area);
-    row[kNormalStress] = (ft.z() - fb.z()) / (2 * area);
-    const double pressure = row[kNormalStress];
-    row[kInertiaNumber] = shear_rate == 0 ? 0.0
-                          : pressure > 0  ? shear_rate * m_config.d / std::sqrt(pressure / m_rho_s)
-                                          : std::numeric_limits<double>::infinity();
-    row[kTopWallZ] = e.walls.top_z;
-    row[kMaxOverlapRatio] = a.max_overlap;
-    row[kMaxStiffness] = 1.5 * e.contact.k_n * a.max_sqrt_dr;
-    row[kMaxDamping] = e.contact.k_n * e.contact.tau * a.max_sqrt_dr;
-    row[kStabilityMargin] = e.stability_margin(a.max_sqrt_dr);
-    row[kNDampingClamped] = a.n_clamped;
-    row[kWorkWalls] = a.work_walls;
-    row[kDissDamping] = a.diss_damping;
-    row[kDissFriction] = a.diss_friction;
-    const AuditBalance b = balance(a, en);
-    row[kEnergyResidual] = b.spec_residual;
-    row[kAbsorbedTangential] = a.absorbed_tangential;
-    row[kTangentialOther] = b.tangential_other;
-    row[kIntegrationResidual] = b.integration_residual;
-    m_writer->append_sample(step, e.time, row, stage);
+    sample_row(e, a, strain, shear_rate, m_config.d, row);
+    if (m_writer) m_writer->append_sample(step, e.time, row, stage);
+    if (m_on_sample) m_on_sample(e, row);
     a.max_sqrt_dr = a.max_overlap = a.n_clamped = 0;
   }
-  if (wants_snapshot(step) && sink) {
+  if (m_writer && wants_snapshot(step) && sink) {
     formats::Snapshot s;
     const Particles& p = e.p;
     s.step = step;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -56,6 +57,9 @@ struct AuditBalance {
 };
 AuditBalance balance(const Audit& a, const Energies& en);
 
+// One sample row in formats::kObservables order from the engine's last tallied evaluation.
+void sample_row(const Engine& e, const Audit& a, double strain, double shear_rate, double d, double* row);
+
 class Recorder {
  public:
   Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer);
@@ -69,6 +73,8 @@ class Recorder {
                   const ContactSink* sink);
   void flush();
   formats::RecordWriter* writer() { return m_writer.get(); }
+  // Also hands every sample row to this function (the accuracy study collects them so).
+  void set_on_sample(std::function<void(const Engine&, const double*)> f) { m_on_sample = std::move(f); }
 
   static Energies energies(const Engine& e);
   static double wall_power(const Engine& e);
@@ -77,7 +83,7 @@ class Recorder {
   Config m_config;
   std::unique_ptr<formats::RecordWriter> m_writer;
   std::int64_t m_sample_every, m_snapshot_every;
-  double m_rho_s;
+  std::function<void(const Engine&, const double*)> m_on_sample;
 };
 
 // Full-state conversion for checkpoints.

@@ -6,9 +6,8 @@ target_link_libraries(test_start_file PRIVATE GTest::gtest_main GTest::gmock)
 gtest_discover_tests(test_start_file)
 
 # Contact laws, engine and whole runs of the tiny scene.
-foreach(t test_contact test_engine test_run test_lammps_parity)
+foreach(t test_contact test_engine test_run test_lammps_parity test_extreme)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
-  target_compile_definitions(${t} PRIVATE SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()

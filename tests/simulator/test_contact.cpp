@@ -13,6 +13,7 @@ using namespace sim::contact;
 namespace {
 
 constexpr double kKn = 1.5e6, kKt = 1.5e6, kTau = 1e-3;
+std::vector<double> g_sums;  // per-sphere sums of sqrt(delta R), unused here
 
 // Two mobile spheres, no walls, in a large periodic box.
 Particles two_spheres(double ri, double rj, const Vec3& xi, const Vec3& xj) {
@@ -46,7 +47,7 @@ TEST(Hertz, TwoSphereForceAndEnergyByHand) {
   VerletList list(1e-3);
   list.build(p, Box{1.0, 1.0});
   StepTally t;
-  compute_forces<true>(coulomb(1.0), p, list, 1e-5, t, nullptr);
+  compute_forces<true>(coulomb(1.0), p, list, 1e-5, t, nullptr, g_sums);
   const double r_eff = ri * rj / (ri + rj);  // 0.002475 m
   const double f_hand = kKn * std::sqrt(delta * r_eff) * delta;  // K_N sqrt(delta R) delta
   const double e_hand = std::sqrt(r_eff) * kKn * std::pow(delta, 2.5) / 2.5;
@@ -192,8 +193,8 @@ TEST(ForceLoop, SwapIAndJGivesTheSameForces) {
   StepTally t;
   const CoulombHertz law = coulomb(0.5);
   for (int s = 0; s < 50; ++s) {
-    compute_forces<true>(law, p, lp, 1e-5, t, nullptr);
-    compute_forces<true>(law, q, lq, 1e-5, t, nullptr);
+    compute_forces<true>(law, p, lp, 1e-5, t, nullptr, g_sums);
+    compute_forces<true>(law, q, lq, 1e-5, t, nullptr, g_sums);
     ASSERT_EQ(t.n_contacts, 1);
     for (int k = 0; k < 2; ++k) {
       EXPECT_NEAR((p.f[k] - q.f[1 - k]).norm(), 0.0, 1e-12 * p.f[k].norm());
@@ -212,8 +213,8 @@ TEST(ForceLoop, PeriodicImageGivesTheSameContact) {
   lp.build(p, box);
   lq.build(q, box);
   StepTally tp, tq;
-  compute_forces<true>(coulomb(0.5), p, lp, 1e-5, tp, nullptr);
-  compute_forces<true>(coulomb(0.5), q, lq, 1e-5, tq, nullptr);
+  compute_forces<true>(coulomb(0.5), p, lp, 1e-5, tp, nullptr, g_sums);
+  compute_forces<true>(coulomb(0.5), q, lq, 1e-5, tq, nullptr, g_sums);
   ASSERT_EQ(tp.n_contacts, 1);
   ASSERT_EQ(tq.n_contacts, 1);
   EXPECT_NEAR((p.f[0] - q.f[0]).norm(), 0.0, 1e-12 * p.f[0].norm());

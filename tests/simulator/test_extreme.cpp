@@ -1,0 +1,188 @@
+// Stiff and extreme scenes (issue: numerical stability). Every case either runs with finite
+// observables and a bounded energy-balance residual at a dt the monitor accepts, or is
+// refused before anything runs with a message naming the option; none may produce a NaN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "formats/checkpoint.h"
+#include "formats/record.h"
+#include "simulator/app/run.h"
+#include "simulator/protocol/scene.h"
+#include "simulator/record/recorder.h"
+
+using namespace sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Case {
+  const char* name;
+  std::vector<std::string> overrides;
+  const char* refused_option;  // nullptr: must run
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("shearsim_extreme_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+Cli cli_for(const Case& c) {
+  std::vector<std::string> args = {"shearsim", "--config", std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini",
+                                   "--output.file=" + scratch(std::string(c.name) + ".h5").string(),
+                                   "--output.checkpoint=" + scratch(std::string(c.name) + ".ckpt.h5").string()};
+  bool strain_given = false;
+  for (const auto& o : c.overrides) strain_given |= o.rfind("protocol.strain_target=", 0) == 0;
+  if (!strain_given) args.push_back("--protocol.strain_target=0.01");
+  for (const auto& o : c.overrides) args.push_back("--" + o);
+  std::vector<const char*> argv;
+  for (auto& a : args) argv.push_back(a.c_str());
+  return parse_command_line(static_cast<int>(argv.size()), argv.data());
+}
+
+class Extreme : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(Extreme, RunsFiniteOrIsRefusedUpFront) {
+  const Case& c = GetParam();
+  const Cli cli = cli_for(c);
+  if (c.refused_option) {
+    try {
+      run_simulation(cli);
+      FAIL() << c.name << " should have been refused";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.refused_option), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(scratch(std::string(c.name) + ".h5"))) << "nothing may be written before refusing";
+    return;
+  }
+  const RunSummary s = run_simulation(cli);
+  EXPECT_NEAR(s.strain, 0.01, 1e-3);
+  formats::RecordReader r(scratch(std::string(c.name) + ".h5").string());
+  ASSERT_GT(r.n_samples(), 10u);
+  for (const auto& spec : formats::kObservables) {
+    const auto v = r.observable(spec.name).value;
+    for (double x : v) {
+      if (std::string(spec.name) == "inertia_number") ASSERT_FALSE(std::isnan(x)) << spec.name;  // inf: no pressure
+      else ASSERT_TRUE(std::isfinite(x)) << c.name << ": " << spec.name << " = " << x;
+    }
+  }
+  const auto margin = r.observable("stability_margin").value;
+  for (double m : margin) EXPECT_LT(m, 1.0);
+  EXPECT_LT(std::abs(s.integration_residual), 0.1) << c.name;
+  std::printf("%-22s n_C(end) %.3f  residuals: SPEC %.2e, integration %.2e, max margin %.3f\n", c.name,
+              r.observable("n_C").value.back(), s.energy_residual, s.integration_residual,
+              *std::max_element(margin.begin(), margin.end()));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    StiffAndExtreme, Extreme,
+    ::testing::Values(
+        Case{"kn_x1000_default_dt", {"contact.k_n=1.5e9", "contact.k_t=1.5e9"}, "integration.dt"},
+        // compressed with friction the tiny box jams early and passes the overlap bound (tested
+        // below); compressed frictionless it packs denser first
+        Case{"phi_0767", {"scene.phi=0.767", "protocol.compress_model=frictionless"}, nullptr},
+        Case{"phi_055", {"scene.phi=0.55"}, nullptr},
+        Case{"mu0_0001", {"contact.model=ch", "contact.mu0=0.001"}, nullptr},
+        Case{"mu0_2", {"contact.model=ch", "contact.mu0=2.0"}, nullptr},
+        Case{"sl_1em3", {"contact.slipperiness=1e-3"}, nullptr},
+        Case{"sl_1e3", {"contact.slipperiness=1e3"}, nullptr},
+        Case{"tau_1em2_default_dt", {"contact.tau=1e-2"}, "integration.dt"},
+        Case{"tau_1em2", {"contact.tau=1e-2", "integration.dt=1e-5", "integration.dt_prepare=1e-5",
+                          "protocol.compress_speed=0.1", "protocol.phi_init=0.35"}, nullptr},
+        Case{"tau_1em4", {"contact.tau=1e-4"}, nullptr},
+        // Vc given directly: through Sl = 0.01 an alpha of 0.25 would put Vc at 1e8 d gdot
+        Case{"alpha_025", {"contact.alpha=0.25", "contact.slipperiness=0", "contact.v_c=1e-4"}, nullptr},
+        Case{"alpha_2", {"contact.alpha=2", "contact.slipperiness=0", "contact.v_c=1e-4"}, nullptr}),
+    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(ExtremeStiff, KnTimes1000RunsFromAPreparedStateAtAnAcceptedDt) {
+  // Preparing with K_N x 1000 needs dt ~ 1e-7 s for millions of steps; instead the tiny
+  // packing prepared at the paper's stiffness is handed to a 1000x stiffer law: its overlaps
+  // then push hard, which is the violent case the monitor must survive.
+  const Case base{"kn_prepare", {"protocol.strain_target=0.001", "output.sample_every=0", "output.snapshot_every=0"},
+                  nullptr};
+  run_simulation(cli_for(base));
+  const formats::CheckpointData ck = formats::read_checkpoint(scratch("kn_prepare.ckpt.h5").string());
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(ck, p, box, w);
+  ContactParams cp;
+  cp.model = "sh";
+  cp.k_n = cp.k_t = 1.5e9;
+  cp.v_c = 1e-3;
+  try {
+    make_engine(p, box, w, 5e-5, 1e-3, 0.5, cp);
+    FAIL() << "dt = 5e-5 s must be refused for K_N = 1.5e9 Pa";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos);
+  }
+  const double dt = 5e-8;  // the network monitor stops 2e-7 s (margin 2.1)
+  auto e = make_engine(std::move(p), box, w, dt, 1e-3, 0.5, cp);
+  restore_engine(*e, ck);
+  e->setup_forces();
+  double e0 = 0;
+  for (std::size_t i = 0; i < e->p.n_mobile; ++i) e0 += 0.5 * e->p.mass[i] * e->p.v[i].squaredNorm();
+  e0 += e->tally.sum_e_n;  // closed balance: the tangential springs enter through what they absorb
+  double out = 0;
+  for (int s = 0; s < 3000; ++s) {
+    e->step(true, nullptr);
+    out += e->tally.e_damping + e->tally.e_tangential;
+  }
+  const Energies en = Recorder::energies(*e);
+  for (std::size_t i = 0; i < e->p.n_mobile; ++i) ASSERT_TRUE(e->p.x[i].allFinite() && e->p.v[i].allFinite());
+  EXPECT_LT(e->stability_margin(e->tally.max_sqrt_dr), 1.0);
+  // walls barely move in 3000 steps: the energy released by the overlaps is damped or kinetic
+  const double residual = (e0 - (en.e_n + en.e_k) - out) / e0;
+  std::printf("K_N x 1000 at dt = %g s: initial energy %.4g J, residual %.2e, margin %.3f\n", dt, e0, residual,
+              e->stability_margin(e->tally.max_sqrt_dr));
+  EXPECT_LT(std::abs(residual), 0.05);
+}
+
+TEST(ExtremeStop, DensestPackingCompressedWithFrictionStopsCleanlyAtTheOverlapBound) {
+  const Case c{"phi_0767_friction", {"scene.phi=0.767"}, nullptr};
+  try {
+    run_simulation(cli_for(c));
+    FAIL() << "expected the overlap bound to stop the compression";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("limits.max_overlap_ratio"), std::string::npos) << m;
+    EXPECT_NE(m.find("stage compress"), std::string::npos) << m;
+  }
+  // the state at the failure is saved and finite; the record is readable up to the stop
+  const formats::CheckpointData ck = formats::read_checkpoint(scratch("phi_0767_friction.ckpt.h5.failed.h5").string());
+  for (double x : ck.position) ASSERT_TRUE(std::isfinite(x));
+  formats::RecordReader r(scratch("phi_0767_friction.h5").string());
+  EXPECT_GT(r.n_samples(), 10u);
+}
+
+TEST(ExtremeStop, NonFiniteStateStopsNamingTheSphere) {
+  const Case base{"nan_prepare", {"protocol.strain_target=0.001", "output.sample_every=0", "output.snapshot_every=0"},
+                  nullptr};
+  run_simulation(cli_for(base));
+  const formats::CheckpointData ck = formats::read_checkpoint(scratch("nan_prepare.ckpt.h5").string());
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(ck, p, box, w);
+  ContactParams cp;
+  cp.model = "ch";
+  auto e = make_engine(std::move(p), box, w, 5e-5, 1e-3, 0.5, cp);
+  restore_engine(*e, ck);
+  e->p.v[17].x() = std::nan("");
+  try {
+    for (int s = 0; s < 10; ++s) e->step(false, nullptr);
+    FAIL() << "a NaN velocity must stop the run";
+  } catch (const NumericalError& err) {
+    const std::string m = err.what();
+    EXPECT_NE(m.find("non-finite"), std::string::npos) << m;
+    EXPECT_NE(m.find("sphere id"), std::string::npos) << m;  // sphere 17 or a neighbour it poisoned
+    EXPECT_NE(m.find("at step"), std::string::npos) << m;
+  }
+}
