@@ -75,7 +75,16 @@ int main(int argc, char** argv) {
 #ifndef _OPENMP
       if (nt != 1) continue;
 #endif
-      for (const char* model : {"ch", "sh", "frictionless"}) {
+#ifdef SHEARSIM_CH_ONLY
+      const std::vector<std::string> cases = {"ch"};
+#else
+      // "ch+tally": the per-sample statistics every step, i.e. what samples and snapshots
+      // cost on the steps that have them; on all other steps a run pays nothing for them.
+      const std::vector<std::string> cases = {"ch", "sh", "frictionless", "ch+tally"};
+#endif
+      for (const std::string& name : cases) {
+        const bool tally_every_step = name == "ch+tally";
+        const std::string model = tally_every_step ? "ch" : name;
         Particles p;
         Box box;
         Walls w;
@@ -93,7 +102,7 @@ int main(int argc, char** argv) {
         double sec = 1e300;
         for (int rep = 0; rep < repeats; ++rep) {
           const auto t0 = std::chrono::steady_clock::now();
-          for (long s = 0; s < steps / repeats; ++s) e->step(false, nullptr);
+          for (long s = 0; s < steps / repeats; ++s) e->step(tally_every_step, nullptr);
           sec = std::min(sec, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         }
         sec *= static_cast<double>(repeats);
@@ -102,7 +111,7 @@ int main(int argc, char** argv) {
         if (baseline == 0) baseline = us;
         const double cpp = static_cast<double>(2 * e->tally.n_contacts - e->tally.n_wall_contacts) /
                            static_cast<double>(e->p.n_mobile);
-        std::printf("%-14s %8d %16.4f %13.3f %10lld %10.3f\n", model, nt, us, cpp,
+        std::printf("%-14s %8d %16.4f %13.3f %10lld %10.3f\n", name.c_str(), nt, us, cpp,
                     static_cast<long long>(e->list.n_builds() - b0), us / baseline);
       }
     }

@@ -15,6 +15,12 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(simcore PUBLIC OpenMP::OpenMP_CXX)
 endif()
 
+# Leave-out check (bench/leave_out.sh): a build with only the Coulomb law compiled in.
+option(SHEARSIM_CH_ONLY "compile only the CH contact law (for the leave-out benchmark)" OFF)
+if(SHEARSIM_CH_ONLY)
+  target_compile_definitions(simcore PUBLIC SHEARSIM_CH_ONLY)
+endif()
+
 add_executable(shearsim app/main.cpp)
 target_link_libraries(shearsim PRIVATE simcore)
 set_target_properties(shearsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -24,7 +24,7 @@ class EngineImpl final : public Engine {
  public:
   EngineImpl(Law law, Particles p, Box box, Walls walls, double dt, double skin, double max_ratio,
              const ContactParams& cp)
-      : Engine(std::move(p), box, walls, dt, skin, max_ratio, cp), m_law(law) {}
+      : Engine(std::move(p), box, walls, dt, skin, max_ratio, cp, Law::has_history), m_law(law) {}
 
   void setup_forces() override {
     sync_wall_velocities(p, walls);
@@ -63,8 +63,14 @@ class EngineImpl final : public Engine {
 }  // namespace
 
 Engine::Engine(Particles p_in, Box box_in, Walls walls_in, double dt_in, double skin, double max_ratio,
-               const ContactParams& cp)
-    : p(std::move(p_in)), box(box_in), walls(walls_in), list(skin), contact(cp), dt(dt_in), max_overlap_ratio(max_ratio) {
+               const ContactParams& cp, bool keep_history)
+    : p(std::move(p_in)),
+      box(box_in),
+      walls(walls_in),
+      list(skin, keep_history),
+      contact(cp),
+      dt(dt_in),
+      max_overlap_ratio(max_ratio) {
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("integration.dt must be > 0 s (got " + fmt(dt) + ")");
   if (!(max_ratio > 0 && max_ratio < 1))
     throw std::invalid_argument("limits.max_overlap_ratio must be in (0, 1) (got " + fmt(max_ratio) + ")");
@@ -160,6 +166,7 @@ std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt
     CoulombHertz law{normal, damping, CundallStrack<CoulombFriction>(cp.k_t, CoulombFriction(cp.mu0))};
     return std::make_unique<EngineImpl<CoulombHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
   }
+#ifndef SHEARSIM_CH_ONLY
   if (cp.model == "sh") {
     StribeckHertz law{normal, damping,
                       CundallStrack<StribeckFriction>(cp.k_t, StribeckFriction(cp.mu0, cp.v_c, cp.alpha))};
@@ -169,6 +176,10 @@ std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt
     FrictionlessHertz law{normal, damping, CundallStrack<NoFriction>(cp.k_t, NoFriction{})};
     return std::make_unique<EngineImpl<FrictionlessHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
   }
+#else
+  if (cp.model == "sh" || cp.model == "frictionless")
+    throw std::invalid_argument("contact.model = " + cp.model + " is not compiled into this build (SHEARSIM_CH_ONLY)");
+#endif
   throw std::invalid_argument("contact.model must be one of ch, sh, frictionless (got '" + cp.model + "')");
 }
 

@@ -46,7 +46,7 @@ struct ContactParams {
 class Engine {
  public:
   Engine(Particles p, Box box, Walls walls, double dt, double skin, double max_overlap_ratio,
-         const ContactParams& cp);
+         const ContactParams& cp, bool keep_history);
   virtual ~Engine() = default;
 
   // Force evaluation without advancing histories (start of a run).

@@ -99,7 +99,9 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         g.v_t = vc - vc.dot(g.n) * g.n;
       }
       Result res;
-      law.evaluate(g, xi_all[k], dt_history, res);
+      Vec3 no_history = Vec3::Zero();  // laws without history get a scratch value, never stored
+      Vec3& xi = Law::has_history ? xi_all[k] : no_history;
+      law.evaluate(g, xi, dt_history, res);
       const Vec3 fpair = res.f_n * g.n + res.f_t;
       fi += fpair;
       f[j] -= fpair;
@@ -130,7 +132,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         tally.n_sliding += res.sliding;
         tally.sum_e_n += e_n;
         tally.sum_mu += res.mu;
-        if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi_all[k]);
+        if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi);
         if (sink) {
           sink->i.push_back(static_cast<std::int64_t>(i));
           sink->j.push_back(j);
@@ -140,7 +142,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
           sink->sliding.push_back(res.sliding);
           for (int a = 0; a < 3; ++a) {
             sink->f_t.push_back(res.f_t[a]);
-            sink->xi.push_back(xi_all[k][a]);
+            sink->xi.push_back(xi[a]);
           }
         }
       }

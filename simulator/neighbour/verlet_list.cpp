@@ -8,7 +8,7 @@
 
 namespace sim {
 
-VerletList::VerletList(double skin) : m_skin(skin) {
+VerletList::VerletList(double skin, bool keep_history) : m_skin(skin), m_keep_history(keep_history) {
   if (!(skin > 0)) throw std::invalid_argument("neighbour.skin must be > 0 m (got " + std::to_string(skin) + ")");
 }
 
@@ -60,7 +60,7 @@ void VerletList::build(const Particles& p, const Box& box) {
   std::swap(m_old_begin, m_begin);
   std::swap(m_old_j, m_j);
   std::swap(m_old_xi, m_xi);
-  const bool have_old = m_old_begin.size() == n_mob + 1;
+  const bool have_old = m_keep_history && m_old_begin.size() == n_mob + 1;
   m_begin.assign(n_mob + 1, 0);
   m_j.clear();
   m_shift.clear();
@@ -100,7 +100,7 @@ void VerletList::build(const Particles& p, const Box& box) {
       while (o < o_end && m_old_j[o] < j) ++o;
       m_j.push_back(j);
       m_shift.push_back(s);
-      m_xi.push_back((o < o_end && m_old_j[o] == j) ? m_old_xi[o] : Vec3::Zero());
+      if (m_keep_history) m_xi.push_back((o < o_end && m_old_j[o] == j) ? m_old_xi[o] : Vec3::Zero());
     }
     m_begin[i + 1] = static_cast<std::uint32_t>(m_j.size());
   }
@@ -111,6 +111,7 @@ void VerletList::build(const Particles& p, const Box& box) {
 void VerletList::set_histories(const std::vector<std::int64_t>& hi, const std::vector<std::int64_t>& hj,
                                const std::vector<double>& xi) {
   for (auto& h : m_xi) h.setZero();
+  if (!m_keep_history) return;  // the law keeps none: histories of another law are dropped
   for (std::size_t k = 0; k < hi.size(); ++k) {
     const auto i = static_cast<std::size_t>(hi[k]);
     const auto j = static_cast<std::uint32_t>(hj[k]);

@@ -19,7 +19,8 @@ namespace sim {
 
 class VerletList {
  public:
-  explicit VerletList(double skin);
+  // keep_history: false for laws without tangential history (no history array at all).
+  explicit VerletList(double skin, bool keep_history = true);
 
   // Builds the list from the current positions; keeps the history of pairs present before.
   void build(const Particles& p, const Box& box);
@@ -33,7 +34,8 @@ class VerletList {
   std::vector<std::uint32_t> m_begin;
   std::vector<std::uint32_t> m_j;
   std::vector<Vec3> m_shift;
-  std::vector<Vec3> m_xi;  // tangential history of each pair (zero while not touching)
+  std::vector<Vec3> m_xi;  // tangential history of each pair (zero while not touching); empty if not kept
+  bool keeps_history() const { return m_keep_history; }
 
   // Replaces all histories by the given touching pairs (for restart); throws if a pair is
   // not in the list.
@@ -42,6 +44,7 @@ class VerletList {
 
  private:
   double m_skin;
+  bool m_keep_history;
   std::int64_t m_n_builds = 0;
   std::vector<Vec3> m_x_at_build;
   // scratch, kept to avoid reallocation at each build

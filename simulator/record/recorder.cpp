@@ -201,7 +201,7 @@ formats::CheckpointData to_checkpoint(const Engine& e, const std::string& config
   flat(p.f, c.force);
   flat(p.t, c.torque);
   const VerletList& l = e.list;
-  for (std::size_t i = 0; i + 1 < l.m_begin.size(); ++i)
+  for (std::size_t i = 0; l.keeps_history() && i + 1 < l.m_begin.size(); ++i)
     for (std::uint32_t k = l.m_begin[i]; k < l.m_begin[i + 1]; ++k)
       if (!l.m_xi[k].isZero(0.0)) {
         c.hist_i.push_back(static_cast<std::int64_t>(i));

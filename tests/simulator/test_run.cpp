@@ -12,6 +12,7 @@
 #include "simulator/app/run.h"
 #include "simulator/integrate/velocity_verlet.h"
 #include "simulator/protocol/scene.h"
+#include "simulator/record/recorder.h"
 #include "simulator/start_file.h"
 
 using namespace sim;
@@ -184,6 +185,18 @@ TEST(TinyScene, FrictionlessKeepsNoHistoryAndSnapshotsOffWritesNone) {
   run_simulation(tiny_cli("nofric", {"contact.model=frictionless", "protocol.strain_target=0.01",
                                      "output.snapshot_every=0"}));
   EXPECT_TRUE(final_state("nofric").hist_i.empty());
+  {  // and holds no history array at all
+    Particles p;
+    Box box;
+    Walls w;
+    from_checkpoint(final_state("nofric"), p, box, w);
+    ContactParams cp;
+    cp.model = "frictionless";
+    auto e = make_engine(std::move(p), box, w, 5e-5, 1e-3, 0.5, cp);
+    e->setup_forces();
+    EXPECT_GT(e->list.n_pairs(), 0u);
+    EXPECT_TRUE(e->list.m_xi.empty());
+  }
   formats::RecordReader r(scratch("nofric.h5").string());
   EXPECT_EQ(r.n_snapshots(), 0u);
   EXPECT_GT(r.n_samples(), 0u);
