@@ -7,17 +7,13 @@
 
 #include "simulator/contact/scenes.h"
 #include "simulator/integrate/velocity_verlet.h"
+#include "simulator/text.h"
 
 namespace sim {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return num(v); }
 
 template <class Law>
 class EngineImpl final : public Engine {

@@ -9,6 +9,8 @@
 
 #include <boost/program_options.hpp>
 
+#include "simulator/text.h"
+
 namespace po = boost::program_options;
 
 namespace sim {
@@ -205,12 +207,6 @@ Config parse_ini_text(const std::string& ini, const std::vector<std::string>& ov
 }
 
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(8);
-  s << v;
-  return s.str();
-}
 [[noreturn]] void bad(const std::string& option, const std::string& range, const std::string& got) {
   throw std::invalid_argument(option + " must be " + range + " (got " + got + ")");
 }
@@ -294,12 +290,6 @@ std::vector<formats::Parameter> parameter_list(const Config& c_in) {
     const auto dot = name.find('.');
     out.push_back({name.substr(0, dot), name.substr(dot + 1), to_text(o.target), o.unit});
   }
-  auto exact = [](double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
-  };
   out.push_back({"derived", "z0", exact(c.z0), "m"});
   out.push_back({"derived", "shear_rate", exact(c.shear_rate), "1/s"});
   out.push_back({"derived", "v_c", exact(c.contact.v_c), "m/s"});

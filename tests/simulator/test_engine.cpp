@@ -13,8 +13,8 @@ namespace {
 
 constexpr double kKn = 1.5e6, kM = 1e-3, kR = 0.005;
 
-std::unique_ptr<Engine> head_on(double v0, double tau, double dt, const std::string& model = "ch",
-                                double v_c = 1e-3) {
+// Two equal spheres 1e-5 m apart, approaching each other at v0 each along x.
+Particles approaching_pair(double v0) {
   Particles p;
   p.n_mobile = 2;
   p.id = {1, 2};
@@ -25,6 +25,12 @@ std::unique_ptr<Engine> head_on(double v0, double tau, double dt, const std::str
   finish_particles(p);
   p.v[0] = Vec3(v0, 0, 0);
   p.v[1] = Vec3(-v0, 0, 0);
+  return p;
+}
+
+std::unique_ptr<Engine> head_on(double v0, double tau, double dt, const std::string& model = "ch",
+                                double v_c = 1e-3) {
+  Particles p = approaching_pair(v0);
   ContactParams cp;
   cp.model = model;
   cp.k_n = kKn;
@@ -140,16 +146,7 @@ TEST(Engine, RefusesATimeStepPastTheStabilityLimit) {
 
 TEST(Engine, StopsWhenTheOverlapBoundIsPassed) {
   // fast head-on collision of very soft spheres: the overlap grows past the bound
-  Particles p;
-  p.n_mobile = 2;
-  p.id = {1, 2};
-  p.type = {1, 1};
-  p.radius = {kR, kR};
-  p.mass = {kM, kM};
-  p.x = {Vec3(0.2, 0.2, 0.2), Vec3(0.2 + 2 * kR + 1e-5, 0.2, 0.2)};
-  finish_particles(p);
-  p.v[0] = Vec3(5.0, 0, 0);
-  p.v[1] = Vec3(-5.0, 0, 0);
+  Particles p = approaching_pair(5.0);
   ContactParams cp;
   cp.model = "ch";
   cp.k_n = 1e4;

@@ -44,6 +44,25 @@ Cli cli_for(const Case& c) {
   return parse_command_line(static_cast<int>(argv.size()), argv.data());
 }
 
+// The tiny packing after preparation and a short shear, as a checkpoint.
+formats::CheckpointData prepared_state(const std::string& name) {
+  const Case base{name.c_str(), {"protocol.strain_target=0.001", "output.sample_every=0", "output.snapshot_every=0"},
+                  nullptr};
+  run_simulation(cli_for(base));
+  return formats::read_checkpoint(scratch(name + ".ckpt.h5").string());
+}
+
+// An engine with law cp at step dt from that checkpoint (histories restored).
+std::unique_ptr<Engine> engine_from(const formats::CheckpointData& ck, const ContactParams& cp, double dt) {
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(ck, p, box, w);
+  auto e = make_engine(std::move(p), box, w, dt, 1e-3, 0.5, cp);
+  restore_engine(*e, ck);
+  return e;
+}
+
 class Extreme : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
@@ -105,27 +124,19 @@ TEST(ExtremeStiff, KnTimes1000RunsFromAPreparedStateAtAnAcceptedDt) {
   // Preparing with K_N x 1000 needs dt ~ 1e-7 s for millions of steps; instead the tiny
   // packing prepared at the paper's stiffness is handed to a 1000x stiffer law: its overlaps
   // then push hard, which is the violent case the monitor must survive.
-  const Case base{"kn_prepare", {"protocol.strain_target=0.001", "output.sample_every=0", "output.snapshot_every=0"},
-                  nullptr};
-  run_simulation(cli_for(base));
-  const formats::CheckpointData ck = formats::read_checkpoint(scratch("kn_prepare.ckpt.h5").string());
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
+  const formats::CheckpointData ck = prepared_state("kn_prepare");
   ContactParams cp;
   cp.model = "sh";
   cp.k_n = cp.k_t = 1.5e9;
   cp.v_c = 1e-3;
   try {
-    make_engine(p, box, w, 5e-5, 1e-3, 0.5, cp);
+    engine_from(ck, cp, 5e-5);
     FAIL() << "dt = 5e-5 s must be refused for K_N = 1.5e9 Pa";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos);
   }
   const double dt = 5e-8;  // the network monitor stops 2e-7 s (margin 2.1)
-  auto e = make_engine(std::move(p), box, w, dt, 1e-3, 0.5, cp);
-  restore_engine(*e, ck);
+  auto e = engine_from(ck, cp, dt);
   e->setup_forces();
   double e0 = 0;
   for (std::size_t i = 0; i < e->p.n_mobile; ++i) e0 += 0.5 * e->p.mass[i] * e->p.v[i].squaredNorm();
@@ -163,18 +174,9 @@ TEST(ExtremeStop, DensestPackingCompressedWithFrictionStopsCleanlyAtTheOverlapBo
 }
 
 TEST(ExtremeStop, NonFiniteStateStopsNamingTheSphere) {
-  const Case base{"nan_prepare", {"protocol.strain_target=0.001", "output.sample_every=0", "output.snapshot_every=0"},
-                  nullptr};
-  run_simulation(cli_for(base));
-  const formats::CheckpointData ck = formats::read_checkpoint(scratch("nan_prepare.ckpt.h5").string());
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
   ContactParams cp;
   cp.model = "ch";
-  auto e = make_engine(std::move(p), box, w, 5e-5, 1e-3, 0.5, cp);
-  restore_engine(*e, ck);
+  auto e = engine_from(prepared_state("nan_prepare"), cp, 5e-5);
   e->p.v[17].x() = std::nan("");
   try {
     for (int s = 0; s < 10; ++s) e->step(false, nullptr);
