@@ -1,0 +1,29 @@
+# plfit (Clauset-Shalizi-Newman power-law fits) from Debian's libplfit-dev, via pkg-config.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(PLFIT QUIET IMPORTED_TARGET libplfit)
+endif()
+require_pkg(PLFIT_FOUND "libplfit (power-law fitting)" "libplfit-dev")
+
+add_library(quakes_core STATIC
+  analysis/series.cpp
+  analysis/increments.cpp
+  analysis/detect.cpp
+  analysis/regime.cpp
+  analysis/spectrum.cpp
+  analysis/stats.cpp
+  io/run.cpp
+  io/sha256.cpp
+  io/json.cpp
+  io/output.cpp
+  io/catalog_export.cpp
+  app/options.cpp
+  app/commands.cpp)
+target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
+target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options)
+target_compile_definitions(quakes_core PRIVATE CODE_VERSION="${CODE_VERSION}")
+
+add_executable(quakes app/main.cpp)
+target_link_libraries(quakes PRIVATE quakes_core)
+set_target_properties(quakes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

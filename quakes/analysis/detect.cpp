@@ -1,0 +1,146 @@
+#include "quakes/analysis/detect.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "quakes/analysis/errors.h"
+
+namespace quakes {
+
+void DetectParams::validate() const {
+  if (!(std::isfinite(threshold) && threshold > 0))
+    throw InputError("detect.threshold must be > 0 (got " + exact_text(threshold) + ")");
+  if (!(std::isfinite(merge_gap) && merge_gap >= 0))
+    throw InputError("detect.merge_gap must be >= 0 (got " + exact_text(merge_gap) + ")");
+  if (!(std::isfinite(min_jump) && min_jump >= 0))
+    throw InputError("detect.min_jump must be >= 0 (got " + exact_text(min_jump) + ")");
+}
+
+std::vector<ParamEntry> DetectParams::entries() const {
+  return {
+      {"detect", "threshold", exact_text(threshold), "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)"},
+      {"detect", "merge_gap", exact_text(merge_gap), "1", "strain gap below which same-sign jumps are one event"},
+      {"detect", "min_jump", exact_text(min_jump), "1", "absolute floor of the threshold on |dn_C - median|"},
+  };
+}
+
+namespace {
+
+constexpr double kPairTolerance = 3.0;
+
+struct Run {
+  std::size_t a, b;  // first and last flagged increment
+  int sign;
+};
+
+}  // namespace
+
+DetectResult detect_events(std::span<const double> time, std::span<const double> strain,
+                           std::span<const double> n_C, std::span<const double> rho_EE,
+                           const IncrementParams& inc, const DetectParams& p) {
+  inc.validate();
+  p.validate();
+  require_finite(strain, "strain");
+  require_length(time, strain.size(), "time");
+  require_length(n_C, strain.size(), "n_C");
+  require_length(rho_EE, strain.size(), "rho_EE");
+  require_finite(time, "time");
+  require_finite(n_C, "n_C");
+  require_finite(rho_EE, "rho_EE");
+  const StrainSampling sampling = strain_sampling(strain);
+  DetectResult r;
+  r.lag = lag_for(strain, inc.dt_q, inc.min_lags);
+  r.merge_gap_samples = static_cast<std::size_t>(std::llround(p.merge_gap / sampling.step));
+  const std::size_t n = strain.size(), L = r.lag, m = n - L;
+
+  std::vector<double> dev(m);
+  for (std::size_t i = 0; i < m; ++i) dev[i] = n_C[i + L] - n_C[i];
+  r.median_dn = median(dev);
+  std::vector<double> absdev(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    dev[i] -= r.median_dn;
+    absdev[i] = std::abs(dev[i]);
+  }
+  r.sigma = 1.4826 * median(absdev);
+  r.sigma_source = "mad";
+  if (r.sigma == 0) {
+    r.sigma = std::sqrt(variance(dev) + mean(dev) * mean(dev));
+    r.sigma_source = r.sigma > 0 ? "std" : "none";
+  }
+  r.threshold_abs = std::max(p.threshold * r.sigma, p.min_jump);
+  if (r.threshold_abs == 0) return r;
+
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!(std::abs(dev[i]) > r.threshold_abs)) continue;
+    ++r.n_flagged;
+    const int s = dev[i] > 0 ? 1 : -1;
+    if (!runs.empty() && runs.back().sign == s && i - runs.back().b - 1 < std::max<std::size_t>(r.merge_gap_samples, 1))
+      runs.back().b = i;  // contiguous, or closer than the merge gap
+    else
+      runs.push_back({i, i, s});
+  }
+
+  for (const Run& run : runs) {
+    std::size_t lo, hi;
+    if (run.b - run.a < L) {
+      lo = run.b;
+      hi = run.a + L;
+    } else {
+      lo = run.a;
+      hi = run.b + L;
+    }
+    // Best pair p < q in [lo, hi]: for each q, the p before it with the smallest s n_C(p)
+    // (the latest one among equals, for the shortest pair).
+    const double s = run.sign;
+    std::size_t best_p = lo, best_q = lo + 1, cur_p = lo;
+    double best = -INFINITY;
+    for (std::size_t q = lo + 1; q <= hi; ++q) {
+      if (s * n_C[q - 1] <= s * n_C[cur_p]) cur_p = q - 1;
+      const double rise = s * (n_C[q] - n_C[cur_p]);
+      if (rise > best) {
+        best = rise;
+        best_p = cur_p;
+        best_q = q;
+      }
+    }
+    // The widest-rising pair reaches out to noise extremes at the window's edges (each a
+    // couple of noise scales off); the shortest pair that rises to within kPairTolerance
+    // noise scales of it brackets the jump itself. (Skipped for windows so long that the
+    // O(window x duration) search would be slow.)
+    if (r.sigma > 0 && hi - lo <= 5000) {
+      const double target = best - kPairTolerance * r.sigma;
+      bool found = false;
+      for (std::size_t d = 1; d <= best_q - best_p && !found; ++d)
+        for (std::size_t q0 = lo; q0 + d <= hi; ++q0)
+          if (s * (n_C[q0 + d] - n_C[q0]) >= target) {
+            best_p = q0;
+            best_q = q0 + d;
+            found = true;
+            break;
+          }
+    }
+    Event e;
+    e.index_minus = best_p;
+    e.index_plus = best_q;
+    e.t_minus = time[best_p];
+    e.t_plus = time[best_q];
+    e.strain_minus = strain[best_p];
+    e.strain_plus = strain[best_q];
+    e.duration = e.t_plus - e.t_minus;
+    e.duration_strain = e.strain_plus - e.strain_minus;
+    e.dn_C = n_C[best_q] - n_C[best_p];
+    e.drho_EE = rho_EE[best_q] - rho_EE[best_p];
+    e.energy_drop = -e.drho_EE;
+    for (std::size_t i = run.a; i <= run.b; ++i) e.peak_sigma = std::max(e.peak_sigma, std::abs(dev[i]));
+    e.peak_sigma = r.sigma > 0 ? e.peak_sigma / r.sigma : std::nan("");
+    e.type = run.sign > 0 ? 1 : 2;
+    (e.type == 1 ? r.n_type1 : r.n_type2) += 1;
+    r.events.push_back(e);
+  }
+  std::stable_sort(r.events.begin(), r.events.end(),
+                   [](const Event& x, const Event& y) { return x.index_minus < y.index_minus; });
+  return r;
+}
+
+}  // namespace quakes

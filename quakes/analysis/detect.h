@@ -1,0 +1,76 @@
+// quakes/analysis/detect.h -- quake events from jumps of n_C over the increment interval.
+//
+// A quake (SPEC section 5) is an abrupt jump of n_C within dt_q with a release of elastic
+// energy; Type-I when n_C jumps up, Type-II when it drops (Tsai et al., section III).
+//
+// With L samples per dt_q and dn(i) = n_C(i + L) - n_C(i):
+//   m = median(dn), sigma = 1.4826 median |dn - m| (robust noise scale, series.h);
+//   increment i is flagged when |dn(i) - m| > max(threshold * sigma, min_jump).
+// Deviations from the median, not dn itself, so that the steady drift of n_C between events
+// (down between Type-I events, up between Type-II events) is not itself an event. MAD and
+// median ignore up to half the increments being inside jumps. When more than half of dn is
+// equal (n_C is a count over spheres, so quiet series are quantised) the MAD is 0 and
+// sigma falls back to the standard deviation of dn - m; a constant series has no events.
+//
+// A jump between samples j-1 and j lifts every increment that spans it, i = j-L .. j-1, so
+// it shows as a run of flagged increments of one sign. Runs of the same sign separated by
+// fewer than merge_gap (strain, converted to samples) unflagged increments are one event.
+// For a run [a, b]: if b - a < L, the jump lies where all its increments overlap,
+// [b, a + L]; otherwise (a change slower than dt_q) in the union [a, b + L]. Inside that
+// window, with s the run's sign, R = max over p < q of s (n_C(q) - n_C(p)); t- and t+ are the
+// shortest pair p < q (the earliest among equally short) with s (n_C(q) - n_C(p)) >= R - 3 sigma:
+// the largest rise reaches out to noise extremes at the window's edges, the shortest one
+// within three noise scales of it brackets the jump. For a clean step, t- = j-1 and t+ = j.
+//
+// Per event: dn_C = n_C(t+) - n_C(t-), drho_EE = rho_EE(t+) - rho_EE(t-), energy drop
+// = -drho_EE (Pa = J/m^3), duration = t+ - t-, type 1 (s > 0) or 2 (s < 0), and the peak
+// |dn - m| / sigma. Resolution: jumps closer than L + merge_gap samples are one event.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "quakes/analysis/increments.h"
+#include "quakes/analysis/series.h"
+
+namespace quakes {
+
+struct DetectParams {
+  double threshold = 5.0;    // in units of the noise scale sigma
+  double merge_gap = 0.003;  // strain; default dt_q / 2
+  double min_jump = 0.0;     // absolute floor of |dn_C - median| (n_C units); 0 = none
+
+  void validate() const;  // throws InputError
+  std::vector<ParamEntry> entries() const;
+};
+
+struct Event {
+  std::size_t index_minus = 0, index_plus = 0;  // shear-sample indices of t-, t+
+  double t_minus = 0, t_plus = 0;               // s
+  double strain_minus = 0, strain_plus = 0;
+  double duration = 0, duration_strain = 0;
+  double dn_C = 0, drho_EE = 0, energy_drop = 0;  // energy drop in Pa (J/m^3)
+  double peak_sigma = 0;
+  int type = 0;  // 1 Type-I, 2 Type-II
+};
+
+struct DetectResult {
+  std::size_t lag = 0;
+  double median_dn = 0;
+  double sigma = 0;             // noise scale of dn_C
+  std::string sigma_source;     // "mad", "std" (MAD was 0) or "none" (constant dn)
+  double threshold_abs = 0;     // max(threshold * sigma, min_jump), n_C units
+  std::size_t merge_gap_samples = 0;
+  std::size_t n_flagged = 0;    // increments above threshold
+  std::vector<Event> events;    // ordered by index_minus
+  std::size_t n_type1 = 0, n_type2 = 0;
+};
+
+// Throws InputError for bad parameters, DataError for bad series (as compute_increments).
+DetectResult detect_events(std::span<const double> time, std::span<const double> strain,
+                           std::span<const double> n_C, std::span<const double> rho_EE,
+                           const IncrementParams& inc, const DetectParams& p);
+
+}  // namespace quakes

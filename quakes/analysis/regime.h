@@ -1,0 +1,62 @@
+// quakes/analysis/regime.h -- one regime label per run (SPEC section 5), decided by rules
+// whose thresholds are parameters and whose inputs are returned with the label.
+//
+// In this order:
+//  1. fully unjammed: the interval of the CDF of drho_EE/mean(rho_EE) at 0 (from F(0-) to
+//     F(0), increments.h) contains 0.5: no bias between release and accumulation of elastic
+//     energy (Tsai et al., Fig. 7c: every packed state has F(0) < 0.5).
+//  2. quaking: frac_below = P(drho_EE/mean < -0.1) >= quake_fraction and at least
+//     min_events detected events. Tsai et al. (section IV) read a few per cent for quaking
+//     states and well under 0.1 % for the others; the default 0.5 % sits between the two on
+//     a log scale. Then, with f1 = n_type1 / (n_type1 + n_type2):
+//     f1 >= type_fraction: Type-I quaking; f1 <= 1 - type_fraction: Type-II quaking;
+//     otherwise mixed (both types alternate).
+//  3. not quaking: full friction when the time-averaged mean friction coefficient over
+//     contacts is >= mu_split, free slipping when it is below. With mu(0) = 1 (SPEC
+//     defaults) the mean mu is the factor by which sliding reduces friction, which is what
+//     the slipperiness Sl measures (Tsai et al., section II); mu_split = 0.5 puts the
+//     border at half the full friction.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "quakes/analysis/series.h"
+
+namespace quakes {
+
+enum class Regime { kFullFriction, kTypeI, kMixed, kTypeII, kFullyUnjammed, kFreeSlipping };
+
+// "full_friction", "type_I_quaking", "mixed", "type_II_quaking", "fully_unjammed",
+// "free_slipping".
+const char* regime_name(Regime r);
+
+struct RegimeParams {
+  double quake_fraction = 0.005;  // frac_below at or above which a run is quaking
+  int min_events = 2;             // and at least this many events
+  double type_fraction = 0.8;     // share of one type for a pure Type-I / Type-II label
+  double mu_split = 0.5;          // mean mu between full friction and free slipping
+
+  void validate() const;  // throws InputError
+  std::vector<ParamEntry> entries() const;
+};
+
+struct RegimeInput {
+  double frac_below = 0;                   // P(drho/mean < drop_level)
+  double cdf_ci_low = 0, cdf_ci_high = 0;  // interval of the CDF at 0
+  std::size_t n_type1 = 0, n_type2 = 0;
+  double mean_mu = 0;                      // time average of the mean friction coefficient
+};
+
+struct RegimeResult {
+  Regime regime = Regime::kFullFriction;
+  bool cdf_contains_half = false;
+  bool quaking = false;
+  double type1_fraction = 0;  // NaN without events
+  std::string reason;         // the rule that decided, with its numbers
+};
+
+RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p);
+
+}  // namespace quakes

@@ -1,0 +1,427 @@
+#include "quakes/app/commands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+
+#include "formats/catalog.h"
+#include "quakes/analysis/errors.h"
+#include "quakes/io/catalog_export.h"
+#include "quakes/io/json.h"
+#include "quakes/io/output.h"
+#include "quakes/io/run.h"
+#include "quakes/io/sha256.h"
+
+#ifndef CODE_VERSION
+#define CODE_VERSION "unknown"
+#endif
+
+namespace quakes {
+
+std::string toolkit_version() { return CODE_VERSION; }
+
+namespace {
+
+// Everything the per-run commands share: the run, its identity, increments and events.
+struct Analysis {
+  Run run;
+  InputIdentity id;
+  IncrementResult inc;
+  DetectResult det;
+  double mean_mu = 0;
+  double max_inertia = 0;        // largest finite inertia number
+  std::size_t n_inertia_inf = 0; // samples with P <= 0
+};
+
+Analysis analyse(const std::string& path, const Options& o, bool with_events) {
+  Analysis a;
+  a.run = read_run(path);
+  a.id.sha256 = sha256_file(path, &a.id.bytes);
+  const Run& r = a.run;
+  a.inc = compute_increments(r.strain, r.n_C, r.rho_EE, o.inc);
+  if (with_events) a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
+  a.mean_mu = mean(r.mean_mu);
+  for (double v : r.inertia_number) {
+    if (std::isfinite(v)) a.max_inertia = std::max(a.max_inertia, v);
+    else ++a.n_inertia_inf;
+  }
+  return a;
+}
+
+std::vector<ParamEntry> derived_entries(const Analysis& a, bool with_events) {
+  const Run& r = a.run;
+  std::vector<ParamEntry> d = {
+      {"derived", "n_shear_samples", std::to_string(r.strain.size()), "1", "samples of the shear stage analysed"},
+      {"derived", "strain_first", exact_text(r.strain.front()), "1", "strain of the first shear sample"},
+      {"derived", "strain_last", exact_text(r.strain.back()), "1", "strain of the last shear sample"},
+      {"derived", "strain_step", exact_text(a.inc.strain_step), "1", "strain between samples"},
+      {"derived", "lag", std::to_string(a.inc.lag), "1", "samples per increment interval"},
+      {"derived", "volume", exact_text(r.volume), "m^3", "box volume X0 Y0 Z0"},
+      {"derived", "z0_source", r.z0_source, "", "where Z0 came from"},
+  };
+  if (with_events) {
+    const DetectResult& t = a.det;
+    d.push_back({"derived", "median_dn_C", exact_text(t.median_dn), "1", "median of dn_C"});
+    d.push_back({"derived", "noise_scale", exact_text(t.sigma), "1", "noise scale of dn_C"});
+    d.push_back({"derived", "noise_scale_source", t.sigma_source, "", "mad, std (MAD was 0) or none"});
+    d.push_back({"derived", "threshold_abs", exact_text(t.threshold_abs), "1", "threshold on |dn_C - median|"});
+    d.push_back({"derived", "merge_gap_samples", std::to_string(t.merge_gap_samples), "1", "merge gap in samples"});
+    d.push_back({"derived", "n_flagged", std::to_string(t.n_flagged), "1", "increments above the threshold"});
+  }
+  return d;
+}
+
+void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+// A parameter's text as a JSON value: a number or boolean when it is one, else a string.
+void json_param_value(JsonWriter& j, const std::string& v) {
+  if (v == "true" || v == "false") {
+    j.value(v == "true");
+    return;
+  }
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (!v.empty() && end && *end == '\0' && std::isfinite(x) && v.find(',') == std::string::npos) j.value(x);
+  else j.value(v);
+}
+
+void json_parameters(JsonWriter& j, const std::vector<ParamEntry>& ps) {
+  j.key("parameters").begin_object();
+  std::vector<std::string> sections;
+  for (const auto& p : ps)
+    if (std::find(sections.begin(), sections.end(), p.section) == sections.end()) sections.push_back(p.section);
+  for (const auto& s : sections) {
+    j.key(s).begin_object();
+    for (const auto& p : ps)
+      if (p.section == s) {
+        j.key(p.key);
+        json_param_value(j, p.value);
+      }
+    j.end_object();
+  }
+  j.end_object();
+}
+
+void json_input(JsonWriter& j, const Analysis& a) {
+  j.field("input", a.run.name).field("input_sha256", a.id.sha256).field("input_bytes", static_cast<std::int64_t>(a.id.bytes));
+  j.field("toolkit_version", toolkit_version());
+}
+
+std::string csv_parameter_lines(const std::vector<ParamEntry>& ps) {
+  std::string s;
+  for (const auto& p : ps)
+    s += "# [" + p.section + "] " + p.key + " = " + p.value + (p.unit.empty() ? "" : " (" + p.unit + ")") + "\n";
+  return s;
+}
+
+// Writes text to the -o file (atomically) or to stdout.
+void emit(const Options& o, const std::string& text, OutputSet* extra = nullptr) {
+  OutputSet local;
+  OutputSet& out = extra ? *extra : local;
+  if (!o.output.empty()) out.add_text(o.output, text);
+  out.commit();
+  if (o.output.empty()) std::fwrite(text.data(), 1, text.size(), stdout);
+}
+
+double frac_below(const std::vector<double>& x, double level) {
+  if (x.empty()) return 0.0;
+  std::size_t n = 0;
+  for (double v : x) n += v < level;
+  return static_cast<double>(n) / static_cast<double>(x.size());
+}
+
+RegimeResult regime_of(const Analysis& a, const Options& o) {
+  RegimeInput in;
+  in.frac_below = a.inc.frac_below;
+  in.cdf_ci_low = a.inc.ci_low;
+  in.cdf_ci_high = a.inc.ci_high;
+  in.n_type1 = a.det.n_type1;
+  in.n_type2 = a.det.n_type2;
+  in.mean_mu = a.mean_mu;
+  return classify_regime(in, o.reg);
+}
+
+// ---------------------------------------------------------------------------------------
+
+void cmd_increments(const Options& o) {
+  const Analysis a = analyse(o.inputs[0], o, false);
+  std::vector<ParamEntry> ps = o.inc.entries();
+  append(ps, derived_entries(a, false));
+  const IncrementResult& r = a.inc;
+  JsonWriter j;
+  j.begin_object();
+  json_input(j, a);
+  j.field("lag", r.lag).field("strain_step", r.strain_step).field("n_increments", r.dn_C.size());
+  j.field("corr_drho_dn", r.corr);
+  j.field("cdf_drho_at_zero", r.cdf_at_zero).field("cdf_drho_below_zero", r.cdf_below_zero);
+  j.field("cdf_drho_ci_low", r.ci_low).field("cdf_drho_ci_high", r.ci_high).field("confidence", o.inc.confidence);
+  j.field("statistical_inefficiency", r.inefficiency).field("n_eff", r.n_eff);
+  j.field("frac_drho_below_drop_level", r.frac_below).field("drop_level", o.inc.drop_level);
+  j.field("frac_drho_below_minus_0p1", frac_below(r.x, -0.1));
+  j.field("mean_nC", r.mean_nC).field("mean_rhoEE", r.mean_rhoEE);
+  json_parameters(j, ps);
+  j.end_object();
+
+  OutputSet out;
+  const std::string head = "# quakes increments of " + a.run.name + " (sha256 " + a.id.sha256 + "), toolkit " +
+                           toolkit_version() + "\n" + csv_parameter_lines(ps);
+  if (!o.series_out.empty()) {
+    std::string s = head + "index,t,strain,dn_C,drho_EE,drho_over_mean\n";
+    for (std::size_t i = 0; i < r.dn_C.size(); ++i)
+      s += std::to_string(i) + "," + csv_number(a.run.time[i]) + "," + csv_number(a.run.strain[i]) + "," +
+           csv_number(r.dn_C[i]) + "," + csv_number(r.drho_EE[i]) + "," + csv_number(r.x[i]) + "\n";
+    out.add_text(o.series_out, s);
+  }
+  if (!o.cdf_out.empty()) {
+    std::string s = head + "drho_over_mean,cdf\n";
+    const double n = static_cast<double>(r.cdf_x.size());
+    for (std::size_t k = 0; k < r.cdf_x.size(); ++k)
+      if (k + 1 == r.cdf_x.size() || r.cdf_x[k + 1] != r.cdf_x[k])
+        s += csv_number(r.cdf_x[k]) + "," + csv_number(static_cast<double>(k + 1) / n) + "\n";
+    out.add_text(o.cdf_out, s);
+  }
+  emit(o, j.str() + "\n", &out);
+}
+
+formats::Catalog catalog_of(const Analysis& a, const Options& o) {
+  std::vector<ParamEntry> ps = o.inc.entries();
+  append(ps, o.det.entries());
+  append(ps, derived_entries(a, true));
+  return build_catalog(a.run, a.id, a.det, ps, toolkit_version());
+}
+
+void cmd_detect(const Options& o) {
+  const Analysis a = analyse(o.inputs[0], o, true);
+  emit(o, catalog_csv(catalog_of(a, o)));
+}
+
+void cmd_catalog(const Options& o) {
+  const Analysis a = analyse(o.inputs[0], o, true);
+  const formats::Catalog c = catalog_of(a, o);
+  std::string csv = o.csv_out;
+  if (csv.empty()) csv = std::filesystem::path(o.output).replace_extension(".csv").string();
+  if (csv == o.output) throw InputError("quakes catalog: --csv must differ from --output (both '" + csv + "')");
+  OutputSet out;
+  out.add_text(csv, catalog_csv(c));
+  out.add_writer(o.output, [&c](const std::string& path) { formats::write_catalog(path, c); });
+  out.commit();
+  std::printf("%s: %zu events -> %s, %s\n", a.run.name.c_str(), c.events.size(), o.output.c_str(), csv.c_str());
+}
+
+void cmd_regime(const Options& o) {
+  const Analysis a = analyse(o.inputs[0], o, true);
+  const RegimeResult g = regime_of(a, o);
+  std::vector<ParamEntry> ps = o.inc.entries();
+  append(ps, o.det.entries());
+  append(ps, o.reg.entries());
+  append(ps, derived_entries(a, true));
+  JsonWriter j;
+  j.begin_object();
+  json_input(j, a);
+  j.field("regime", regime_name(g.regime)).field("reason", g.reason);
+  j.field("cdf_contains_half", g.cdf_contains_half).field("quaking", g.quaking);
+  j.field("cdf_drho_ci_low", a.inc.ci_low).field("cdf_drho_ci_high", a.inc.ci_high);
+  j.field("frac_drho_below_drop_level", a.inc.frac_below).field("drop_level", o.inc.drop_level);
+  j.field("n_events", a.det.events.size()).field("n_type1", a.det.n_type1).field("n_type2", a.det.n_type2);
+  j.field("type1_fraction", g.type1_fraction).field("mean_mu", a.mean_mu);
+  json_parameters(j, ps);
+  j.end_object();
+  emit(o, j.str() + "\n");
+}
+
+double median_step(const std::vector<double>& t) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) d.push_back(t[i + 1] - t[i]);
+  return median(d);
+}
+
+void cmd_spectrum(const Options& o) {
+  const Run run = read_run(o.inputs[0]);
+  InputIdentity id;
+  id.sha256 = sha256_file(o.inputs[0], &id.bytes);
+  const double dgamma = strain_sampling(run.strain).step;
+  const double dt = median_step(run.time);
+  if (!(dt > 0)) throw DataError(o.inputs[0] + ": shear-stage sample times do not increase");
+  struct Column {
+    const char* name;
+    const char* unit;
+    const std::vector<double>* x;
+  };
+  const Column cols[3] = {{"n_C", "1", &run.n_C}, {"rho_EE", "Pa", &run.rho_EE}, {"shear_stress", "Pa", &run.shear_stress}};
+  Psd per_s[3], per_strain[3];
+  for (int k = 0; k < 3; ++k) {
+    per_s[k] = welch_psd(*cols[k].x, dt, o.spec);
+    per_strain[k] = welch_psd(*cols[k].x, dgamma, o.spec);
+  }
+  std::vector<ParamEntry> ps = o.spec.entries();
+  ps.push_back({"derived", "n_shear_samples", std::to_string(run.strain.size()), "1", "samples analysed"});
+  ps.push_back({"derived", "sample_dt", exact_text(dt), "s", "time between samples"});
+  ps.push_back({"derived", "sample_dstrain", exact_text(dgamma), "1", "strain between samples"});
+  ps.push_back({"derived", "segment_length", std::to_string(per_s[0].segment_length), "1", "samples per segment"});
+  ps.push_back({"derived", "n_segments", std::to_string(per_s[0].n_segments), "1", "segments averaged"});
+  for (int k = 0; k < 3; ++k) {
+    ps.push_back({"derived", std::string("variance_") + cols[k].name, exact_text(per_s[k].variance),
+                  std::string(cols[k].unit) + "^2", "variance of the detrended series"});
+    ps.push_back({"derived", std::string("segment_variance_") + cols[k].name, exact_text(per_s[k].segment_variance),
+                  std::string(cols[k].unit) + "^2", "mean over segments of the detrended segment's variance"});
+    ps.push_back({"derived", std::string("integral_") + cols[k].name, exact_text(per_s[k].integral),
+                  std::string(cols[k].unit) + "^2", "sum of S df (Parseval: the window-weighted segment variance)"});
+  }
+  std::string s = "# quakes spectrum of " + run.name + " (sha256 " + id.sha256 + "), toolkit " + toolkit_version() +
+                  "\n# one-sided Welch PSD; S_per_Hz integrates over f_Hz, S_per_strain over f_per_strain, to the "
+                  "variance\n" +
+                  csv_parameter_lines(ps);
+  s += "f_Hz,f_per_strain";
+  for (const auto& c : cols) {
+    s.append(",S_").append(c.name).append("_per_Hz");
+    s.append(",S_").append(c.name).append("_per_strain");
+  }
+  s += "\n";
+  for (std::size_t i = 0; i < per_s[0].f.size(); ++i) {
+    s += csv_number(per_s[0].f[i]) + "," + csv_number(per_strain[0].f[i]);
+    for (int k = 0; k < 3; ++k) {
+      s.append(",").append(csv_number(per_s[k].S[i]));
+      s.append(",").append(csv_number(per_strain[k].S[i]));
+    }
+    s += "\n";
+  }
+  emit(o, s);
+}
+
+void json_fit(JsonWriter& j, const PowerLawFit& f) {
+  j.begin_object();
+  j.field("fitted", f.fitted);
+  if (!f.fitted) {
+    j.field("reason", f.reason).field("n", f.n);
+    j.end_object();
+    return;
+  }
+  j.field("n", f.n).field("n_tail", f.n_tail).field("xmin", f.xmin).field("alpha", f.alpha).field("alpha_err", f.alpha_err);
+  j.field("alpha_err_bootstrap", f.alpha_err_bootstrap).field("xmin_err_bootstrap", f.xmin_err_bootstrap);
+  j.field("ks_distance", f.D).field("p_value", f.p_value).field("log_likelihood", f.log_likelihood);
+  j.key("vs_exponential").begin_object().field("R", f.vs_exponential.R).field("p", f.vs_exponential.p);
+  j.field("favours", f.vs_exponential.favours).field("lambda", f.exp_lambda).end_object();
+  j.key("vs_lognormal").begin_object().field("R", f.vs_lognormal.R).field("p", f.vs_lognormal.p);
+  j.field("favours", f.vs_lognormal.favours).field("mu", f.lognormal_mu).field("sigma", f.lognormal_sigma).end_object();
+  j.end_object();
+}
+
+void cmd_stats(const Options& o) {
+  const Analysis a = analyse(o.inputs[0], o, true);
+  const bool have_volume = std::isfinite(a.run.volume) && a.run.volume > 0;
+  const EventSamples s = event_samples(a.det.events, have_volume ? a.run.volume : 1.0);
+  const std::string energy_unit = have_volume ? "J" : "Pa";
+  struct Quantity {
+    const char* name;
+    std::string unit;
+    const std::vector<double>* x;
+  };
+  const Quantity qs[4] = {{"abs_dn_C", "1", &s.abs_dn_C},
+                          {"energy_drop", energy_unit, &s.energy_drop},
+                          {"duration", "s", &s.duration},
+                          {"waiting_time", "s", &s.waiting_time}};
+  PowerLawFit fits[4];
+  for (int k = 0; k < 4; ++k) fits[k] = fit_power_law(*qs[k].x, o.stats);
+  const double e_c = o.stats.mc_energy > 0 ? o.stats.mc_energy : (fits[1].fitted ? fits[1].xmin : 0.0);
+  const BValue b = b_value(s.energy_drop, e_c);
+  const std::vector<SweepPoint> sweep = threshold_sweep(a.run.time, a.run.strain, a.run.n_C, a.run.rho_EE, o.inc, o.det, o.stats);
+
+  std::vector<ParamEntry> ps = o.inc.entries();
+  append(ps, o.det.entries());
+  append(ps, o.stats.entries());
+  append(ps, derived_entries(a, true));
+  JsonWriter j;
+  j.begin_object();
+  json_input(j, a);
+  j.field("n_events", a.det.events.size()).field("n_type1", a.det.n_type1).field("n_type2", a.det.n_type2);
+  j.field("energy_unit", energy_unit);
+  j.key("quantities").begin_object();
+  for (int k = 0; k < 4; ++k) {
+    j.key(qs[k].name).begin_object();
+    j.field("unit", qs[k].unit).field("n", qs[k].x->size());
+    j.key("fit");
+    json_fit(j, fits[k]);
+    const Ccdf c = ccdf(*qs[k].x);
+    j.key("ccdf").begin_object().key("x").array(c.x).key("p").array(c.p).end_object();
+    j.end_object();
+  }
+  j.end_object();
+  j.key("b_value").begin_object().field("fitted", b.fitted);
+  if (b.fitted) j.field("energy_c", b.energy_c).field("m_c", b.m_c).field("n", b.n).field("b", b.b).field("b_err", b.b_err);
+  else j.field("reason", b.reason);
+  j.field("magnitude", "M = (2/3) log10(energy drop / 1 " + energy_unit + ")").end_object();
+  j.key("threshold_sweep").begin_array();
+  for (const SweepPoint& p : sweep) {
+    j.begin_object().field("threshold", p.threshold).field("n_events", p.n_events).field("fitted", p.fit.fitted);
+    if (p.fit.fitted) {
+      j.field("alpha", p.fit.alpha).field("alpha_err", p.fit.alpha_err).field("xmin", p.fit.xmin);
+      j.field("n_tail", p.fit.n_tail);
+    } else {
+      j.field("reason", p.fit.reason);
+    }
+    j.end_object();
+  }
+  j.end_array();
+  json_parameters(j, ps);
+  j.end_object();
+  emit(o, j.str() + "\n");
+}
+
+void cmd_summary(const Options& o) {
+  std::string text;
+  for (const std::string& path : o.inputs) {
+    const Analysis a = analyse(path, o, true);
+    const RegimeResult g = regime_of(a, o);
+    std::vector<ParamEntry> ps = o.inc.entries();
+    append(ps, o.det.entries());
+    append(ps, o.reg.entries());
+    append(ps, derived_entries(a, true));
+    JsonWriter j;
+    j.begin_object();
+    json_input(j, a);
+    j.field("n_events", a.det.events.size()).field("n_type1", a.det.n_type1).field("n_type2", a.det.n_type2);
+    j.field("regime", regime_name(g.regime)).field("regime_reason", g.reason);
+    j.field("corr_drho_dn", a.inc.corr);
+    j.field("cdf_drho_at_zero", a.inc.cdf_at_zero).field("cdf_drho_below_zero", a.inc.cdf_below_zero);
+    j.field("cdf_drho_ci_low", a.inc.ci_low).field("cdf_drho_ci_high", a.inc.ci_high);
+    j.field("frac_drho_below_minus_0p1", frac_below(a.inc.x, -0.1));
+    j.field("frac_drho_below_drop_level", a.inc.frac_below);
+    j.field("mean_nC", a.inc.mean_nC).field("mean_rhoEE", a.inc.mean_rhoEE).field("mean_mu", a.mean_mu);
+    j.field("max_inertia_number", a.max_inertia).field("n_inertia_infinite", a.n_inertia_inf);
+    j.field("noise_scale_dn_C", a.det.sigma).field("lag", a.inc.lag);
+    j.field("strain_first", a.run.strain.front()).field("strain_last", a.run.strain.back());
+    json_parameters(j, ps);
+    j.end_object();
+    if (o.json) {
+      text += j.str() + "\n";
+    } else {
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    "%s: regime %s, %zu events (%zu type I, %zu type II), C = %.4f, CDF(0) = %.4f [%.4f, %.4f], "
+                    "frac(drho/mean < -0.1) = %.4f, mean n_C = %.4f, mean rho_EE = %.6g Pa, max I = %.3g\n",
+                    a.run.name.c_str(), regime_name(g.regime), a.det.events.size(), a.det.n_type1, a.det.n_type2,
+                    a.inc.corr, a.inc.cdf_at_zero, a.inc.ci_low, a.inc.ci_high, frac_below(a.inc.x, -0.1),
+                    a.inc.mean_nC, a.inc.mean_rhoEE, a.max_inertia);
+      text += buf;
+    }
+  }
+  emit(o, text);
+}
+
+}  // namespace
+
+void run_command(const Options& o) {
+  if (o.command == "increments") cmd_increments(o);
+  else if (o.command == "detect") cmd_detect(o);
+  else if (o.command == "regime") cmd_regime(o);
+  else if (o.command == "spectrum") cmd_spectrum(o);
+  else if (o.command == "stats") cmd_stats(o);
+  else if (o.command == "catalog") cmd_catalog(o);
+  else if (o.command == "summary") cmd_summary(o);
+  else throw InputError("unknown command '" + o.command + "'");
+}
+
+}  // namespace quakes

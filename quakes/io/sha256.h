@@ -1,0 +1,15 @@
+// quakes/io/sha256.h -- SHA-256 (FIPS 180-4) of a byte string or a file, as 64 lowercase hex
+// digits: the input checksum stored in every catalog, comparable with `sha256sum`.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace quakes {
+
+std::string sha256_hex(const std::string& bytes);
+// Reads the file in blocks; throws formats::FormatError if it cannot be read. bytes_read
+// receives its size.
+std::string sha256_file(const std::string& path, std::int64_t* bytes_read = nullptr);
+
+}  // namespace quakes
