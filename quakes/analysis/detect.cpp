@@ -75,8 +75,11 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
     if (!(std::abs(dev[i]) > r.threshold_abs)) continue;
     ++r.n_flagged;
     const int s = dev[i] > 0 ? 1 : -1;
-    if (!runs.empty() && runs.back().sign == s && i - runs.back().b - 1 < std::max<std::size_t>(r.merge_gap_samples, 1))
-      runs.back().b = i;  // contiguous, or closer than the merge gap
+    // Same sign and contiguous, or closer than the merge gap, or still within one interval
+    // of the run's first increment (noise splitting the plateau of a jump near threshold).
+    if (!runs.empty() && runs.back().sign == s &&
+        (i - runs.back().b - 1 < std::max<std::size_t>(r.merge_gap_samples, 1) || i - runs.back().a < L))
+      runs.back().b = i;
     else
       runs.push_back({i, i, s});
   }
@@ -109,7 +112,8 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
     // noise scales of it brackets the jump itself. (Skipped for windows so long that the
     // O(window x duration) search would be slow.)
     if (r.sigma > 0 && hi - lo <= 5000) {
-      const double target = best - kPairTolerance * r.sigma;
+      // ... but never less than half of it, so that a jump near the threshold keeps its size.
+      const double target = std::max(best - kPairTolerance * r.sigma, 0.5 * best);
       bool found = false;
       for (std::size_t d = 1; d <= best_q - best_p && !found; ++d)
         for (std::size_t q0 = lo; q0 + d <= hi; ++q0)

@@ -14,13 +14,16 @@
 //
 // A jump between samples j-1 and j lifts every increment that spans it, i = j-L .. j-1, so
 // it shows as a run of flagged increments of one sign. Runs of the same sign separated by
-// fewer than merge_gap (strain, converted to samples) unflagged increments are one event.
+// fewer than merge_gap (strain, converted to samples) unflagged increments are one event, and
+// so are runs that all lie within L increments of the first (they share a sample: noise has
+// split the run of one jump near the threshold).
 // For a run [a, b]: if b - a < L, the jump lies where all its increments overlap,
 // [b, a + L]; otherwise (a change slower than dt_q) in the union [a, b + L]. Inside that
 // window, with s the run's sign, R = max over p < q of s (n_C(q) - n_C(p)); t- and t+ are the
-// shortest pair p < q (the earliest among equally short) with s (n_C(q) - n_C(p)) >= R - 3 sigma:
-// the largest rise reaches out to noise extremes at the window's edges, the shortest one
-// within three noise scales of it brackets the jump. For a clean step, t- = j-1 and t+ = j.
+// shortest pair p < q (the earliest among equally short) with
+// s (n_C(q) - n_C(p)) >= max(R - 3 sigma, R / 2): the largest rise reaches out to noise
+// extremes at the window's edges, the shortest one within three noise scales of it (and at
+// least half of it) brackets the jump. For a clean step, t- = j-1 and t+ = j.
 //
 // Per event: dn_C = n_C(t+) - n_C(t-), drho_EE = rho_EE(t+) - rho_EE(t-), energy drop
 // = -drho_EE (Pa = J/m^3), duration = t+ - t-, type 1 (s > 0) or 2 (s < 0), and the peak

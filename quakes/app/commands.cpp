@@ -326,7 +326,10 @@ void cmd_stats(const Options& o) {
   PowerLawFit fits[4];
   for (int k = 0; k < 4; ++k) fits[k] = fit_power_law(*qs[k].x, o.stats);
   const double e_c = o.stats.mc_energy > 0 ? o.stats.mc_energy : (fits[1].fitted ? fits[1].xmin : 0.0);
-  const BValue b = b_value(s.energy_drop, e_c);
+  BValue b;
+  if (e_c > 0) b = b_value(s.energy_drop, e_c);
+  else b.reason = "no energy of completeness: stats.mc_energy is 0 and the energy drops have no power-law x_min (" +
+                  fits[1].reason + ")";
   const std::vector<SweepPoint> sweep = threshold_sweep(a.run.time, a.run.strain, a.run.n_C, a.run.rho_EE, o.inc, o.det, o.stats);
 
   std::vector<ParamEntry> ps = o.inc.entries();

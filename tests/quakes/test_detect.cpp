@@ -113,6 +113,8 @@ TEST(Detect, NearThresholdJumpsAreFoundMostly) {
               sc.planted, rate(sc.hits, sc.planted), sc.type_errors, sc.false_alarms);
   EXPECT_GE(rate(sc.hits, sc.planted), 0.95);
   EXPECT_EQ(sc.type_errors, 0u);
+  // Noise can split the flagged increments of a weak jump; they are still one event.
+  EXPECT_EQ(sc.false_alarms, 0u);
 }
 
 TEST(Detect, OnlyTypeIAndOnlyTypeII) {
@@ -154,6 +156,27 @@ TEST(Detect, PureNoiseGivesNoEventsAtTheDefaultThreshold) {
   }
 }
 
+TEST(Detect, FalseAlarmRateFallsWithTheThreshold) {
+  // The same white noise at lower thresholds: events appear at 3 and fewer at 4 (so the zero
+  // at the default 5 is not a detector that never fires).
+  std::size_t events[3] = {0, 0, 0}, increments = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const synth::Series s = synth::pure_noise(seed, {});
+    for (int k = 0; k < 3; ++k) {
+      DetectParams det;
+      det.threshold = 3.0 + k;
+      events[k] += detect_events(s.time, s.strain, s.n_C, s.rho_EE, IncrementParams{}, det).events.size();
+    }
+    increments += s.n_C.size() - 12;
+  }
+  for (int k = 0; k < 3; ++k)
+    std::printf("detector: pure white noise, threshold %d: %zu events in %zu increments, %.2e per increment\n", 3 + k,
+                events[k], increments, static_cast<double>(events[k]) / static_cast<double>(increments));
+  EXPECT_GT(events[0], 10 * std::max<std::size_t>(events[1], 1) / 2);
+  EXPECT_GT(events[1], events[2]);
+  EXPECT_EQ(events[2], 0u);
+}
+
 TEST(Detect, NoiseScaleIsCalibrated) {
   // At threshold k the fraction of flagged increments of Gaussian noise is erfc(k / sqrt 2):
   // the MAD-based scale must reproduce it (checked where the count is large enough).
@@ -166,6 +189,12 @@ TEST(Detect, NoiseScaleIsCalibrated) {
       const DetectResult r = detect_events(s.time, s.strain, s.n_C, s.rho_EE, IncrementParams{}, det);
       flagged += r.n_flagged;
       increments += s.n_C.size() - r.lag;
+    }
+    // Whatever the noise makes of it, an event's size has its type's sign.
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const synth::Series q = synth::pure_noise(seed, {20000, 2.0 / 290, 1.0 / 290, 0});
+      for (const Event& e : detect_events(q.time, q.strain, q.n_C, q.rho_EE, IncrementParams{}, det).events)
+        ASSERT_TRUE(e.type == 1 ? e.dn_C > 0 : e.dn_C < 0) << "event at " << e.index_minus << " dn " << e.dn_C;
     }
     const double measured = static_cast<double>(flagged) / static_cast<double>(increments);
     const double expected = std::erfc(k / std::sqrt(2.0));
