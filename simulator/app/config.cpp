@@ -50,8 +50,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"protocol.seed", &c.seed, "1", "any", "seed of the random placement"},
       {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]", "packing fraction of the oversized placement box"},
       {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
-      {"protocol.compress_model", &c.compress_model, "", "'' | ch | sh | frictionless",
-       "contact law during the compression ('' = contact.model); frictionless packs denser before jamming"},
+      {"protocol.compress_model", &c.compress_model, "", "same | ch | sh | frictionless",
+       "contact law during the compression (same = contact.model); frictionless packs denser before jamming"},
       {"protocol.relax_time", &c.relax_time, "s", ">= 0", "rest at Z0 after compressing"},
       {"protocol.decorrelate_cycles", &c.decorrelate_cycles, "1", ">= 0", "dilate-shear-compress cycles before the shear"},
       {"protocol.decorrelate_strain", &c.decorrelate_strain, "1", "> 0", "shear strain of one cycle"},
@@ -239,9 +239,9 @@ void validate(Config& c) {
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
-  if (!c.compress_model.empty() && c.compress_model != "ch" && c.compress_model != "sh" &&
+  if (c.compress_model != "same" && c.compress_model != "ch" && c.compress_model != "sh" &&
       c.compress_model != "frictionless")
-    bad("protocol.compress_model", "empty or one of ch, sh, frictionless", "'" + c.compress_model + "'");
+    bad("protocol.compress_model", "one of same, ch, sh, frictionless", "'" + c.compress_model + "'");
   require(c.relax_time >= 0, "protocol.relax_time", ">= 0 s", c.relax_time);
   if (c.decorrelate_cycles < 0) bad("protocol.decorrelate_cycles", ">= 0", std::to_string(c.decorrelate_cycles));
   require(c.decorrelate_strain > 0, "protocol.decorrelate_strain", "> 0", c.decorrelate_strain);

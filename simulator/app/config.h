@@ -31,7 +31,7 @@ struct Config {
   std::uint64_t seed = 1;
   double phi_init = 0.3;        // packing fraction of the oversized box of the random placement
   double compress_speed = 0.01; // m/s, top-wall speed while compressing or dilating
-  std::string compress_model = "";  // contact law while compressing ("" = contact.model)
+  std::string compress_model = "same";  // contact law while compressing (same = contact.model)
   double relax_time = 0.1;      // s, rest at Z0 after compressing
   std::int64_t decorrelate_cycles = 0;
   double decorrelate_strain = 1.0;

@@ -39,7 +39,7 @@ std::vector<Segment> plan_segments(const Config& c, bool generated) {
   std::vector<Segment> s;
   if (generated) {
     s.push_back({"compress", kStageCompress, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0,
-                 c.compress_model});
+                 c.compress_model == "same" ? std::string() : c.compress_model});
     if (c.relax_time > 0)
       s.push_back({"relax", kStageRelax, c.dt_prepare, 0, 0, Segment::End::kSteps, 0,
                    static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9))});
