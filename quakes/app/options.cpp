@@ -43,7 +43,7 @@ std::vector<double> parse_list(const std::string& text, const std::string& name)
 
 Options parse_command_line(int argc, char** argv) {
   Options o;
-  if (argc < 2) throw InputError(std::string("no command given\n") + kUsage);
+  if (argc < 2) throw InputError("no command given (see quakes --help)");
   o.command = argv[1];
   if (o.command == "--help" || o.command == "-h" || o.command == "help") {
     o.help = true;
@@ -70,38 +70,38 @@ Options parse_command_line(int argc, char** argv) {
   if (c == "summary") general.add_options()("json", po::bool_switch(&o.json), "one JSON object per run");
 
   po::options_description inc("increments");
-  inc.add_options()("increments.dt_q", po::value(&o.inc.dt_q)->default_value(o.inc.dt_q),
+  inc.add_options()("increments.dt_q", po::value(&o.inc.dt_q)->default_value(o.inc.dt_q, exact_text(o.inc.dt_q)),
                     "increment interval, a strain step")(
       "increments.min_lags", po::value(&o.inc.min_lags)->default_value(o.inc.min_lags),
       "refuse series shorter than this many intervals")(
-      "increments.drop_level", po::value(&o.inc.drop_level)->default_value(o.inc.drop_level),
+      "increments.drop_level", po::value(&o.inc.drop_level)->default_value(o.inc.drop_level, exact_text(o.inc.drop_level)),
       "level of drho_EE/mean(rho_EE) for frac_below")(
-      "increments.confidence", po::value(&o.inc.confidence)->default_value(o.inc.confidence),
+      "increments.confidence", po::value(&o.inc.confidence)->default_value(o.inc.confidence, exact_text(o.inc.confidence)),
       "confidence of the interval of the CDF at 0");
   po::options_description det("detect");
-  det.add_options()("detect.threshold", po::value(&o.det.threshold)->default_value(o.det.threshold),
+  det.add_options()("detect.threshold", po::value(&o.det.threshold)->default_value(o.det.threshold, exact_text(o.det.threshold)),
                     "jump threshold in units of 1.4826 MAD(dn_C)")(
-      "detect.merge_gap", po::value(&o.det.merge_gap)->default_value(o.det.merge_gap),
+      "detect.merge_gap", po::value(&o.det.merge_gap)->default_value(o.det.merge_gap, exact_text(o.det.merge_gap)),
       "strain gap below which same-sign jumps are one event")(
-      "detect.min_jump", po::value(&o.det.min_jump)->default_value(o.det.min_jump),
+      "detect.min_jump", po::value(&o.det.min_jump)->default_value(o.det.min_jump, exact_text(o.det.min_jump)),
       "absolute floor of the threshold on |dn_C - median| (0 = none)");
   po::options_description reg("regime");
-  reg.add_options()("regime.quake_fraction", po::value(&o.reg.quake_fraction)->default_value(o.reg.quake_fraction),
+  reg.add_options()("regime.quake_fraction", po::value(&o.reg.quake_fraction)->default_value(o.reg.quake_fraction, exact_text(o.reg.quake_fraction)),
                     "frac_below at or above which a run is quaking")(
       "regime.min_events", po::value(&o.reg.min_events)->default_value(o.reg.min_events),
       "fewest events for a quaking run")(
-      "regime.type_fraction", po::value(&o.reg.type_fraction)->default_value(o.reg.type_fraction),
+      "regime.type_fraction", po::value(&o.reg.type_fraction)->default_value(o.reg.type_fraction, exact_text(o.reg.type_fraction)),
       "share of one type for a pure Type-I/II label")(
-      "regime.mu_split", po::value(&o.reg.mu_split)->default_value(o.reg.mu_split),
+      "regime.mu_split", po::value(&o.reg.mu_split)->default_value(o.reg.mu_split, exact_text(o.reg.mu_split)),
       "mean mu between full friction (>=) and free slipping");
   po::options_description spec("spectrum");
   spec.add_options()("spectrum.segments", po::value(&o.spec.segments)->default_value(o.spec.segments),
                      "Welch segments")(
-      "spectrum.overlap", po::value(&o.spec.overlap)->default_value(o.spec.overlap), "segment overlap fraction")(
+      "spectrum.overlap", po::value(&o.spec.overlap)->default_value(o.spec.overlap, exact_text(o.spec.overlap)), "segment overlap fraction")(
       "spectrum.window", po::value(&o.spec.window)->default_value(o.spec.window), "hann | boxcar")(
       "spectrum.detrend", po::value(&o.spec.detrend)->default_value(o.spec.detrend), "linear | constant | none");
   po::options_description st("stats");
-  st.add_options()("stats.p_precision", po::value(&o.stats.p_precision)->default_value(o.stats.p_precision),
+  st.add_options()("stats.p_precision", po::value(&o.stats.p_precision)->default_value(o.stats.p_precision, exact_text(o.stats.p_precision)),
                    "bootstrap p-value precision (0.25/eps^2 replicates); 0 skips")(
       "stats.error_resamples", po::value(&o.stats.error_resamples)->default_value(o.stats.error_resamples),
       "bootstrap resamples for the error of alpha; 0 skips")(
@@ -110,14 +110,14 @@ Options parse_command_line(int argc, char** argv) {
       "fewest positive values for a fit")(
       "stats.xmin_method", po::value(&o.stats.xmin_method)->default_value(o.stats.xmin_method),
       "linear | stratified")(
-      "stats.xmin", po::value(&o.stats.xmin)->default_value(o.stats.xmin),
+      "stats.xmin", po::value(&o.stats.xmin)->default_value(o.stats.xmin, exact_text(o.stats.xmin)),
       "fixed x_min of the power-law fits; 0 = chosen by the KS distance")(
       "stats.finite_size_correction",
-      po::value(&o.stats.finite_size_correction)->default_value(o.stats.finite_size_correction),
+      po::value(&o.stats.finite_size_correction)->default_value(o.stats.finite_size_correction, "false"),
       "plfit's finite-size correction")(
-      "stats.llr_significance", po::value(&o.stats.llr_significance)->default_value(o.stats.llr_significance),
+      "stats.llr_significance", po::value(&o.stats.llr_significance)->default_value(o.stats.llr_significance, exact_text(o.stats.llr_significance)),
       "Vuong p below which a preference is reported")(
-      "stats.mc_energy", po::value(&o.stats.mc_energy)->default_value(o.stats.mc_energy),
+      "stats.mc_energy", po::value(&o.stats.mc_energy)->default_value(o.stats.mc_energy, exact_text(o.stats.mc_energy)),
       "energy of completeness for the b-value (J, or Pa without volume); 0 = fitted x_min")(
       "stats.sweep", po::value(&sweep)->default_value("3,4,5,6,8,10"), "detection thresholds of the sweep");
 
