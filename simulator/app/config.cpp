@@ -239,6 +239,7 @@ void validate(Config& c) {
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
+  if (c.compress_model.empty()) c.compress_model = "same";  // as written by earlier versions
   if (c.compress_model != "same" && c.compress_model != "ch" && c.compress_model != "sh" &&
       c.compress_model != "frictionless")
     bad("protocol.compress_model", "one of same, ch, sh, frictionless", "'" + c.compress_model + "'");

@@ -42,18 +42,18 @@ std::vector<Segment> plan_segments(const Config& c, bool generated) {
                  c.compress_model == "same" ? std::string() : c.compress_model});
     if (c.relax_time > 0)
       s.push_back({"relax", kStageRelax, c.dt_prepare, 0, 0, Segment::End::kSteps, 0,
-                   static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9))});
+                   static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9)), {}});
   }
   const double z_open = c.z0 * (1 + c.decorrelate_dilation);
   for (std::int64_t k = 0; k < c.decorrelate_cycles; ++k) {
     const std::string n = "decorrelate " + std::to_string(k + 1) + "/" + std::to_string(c.decorrelate_cycles);
-    s.push_back({n + " open", kStageDecorrelate, c.dt_prepare, c.compress_speed, 0, Segment::End::kReachZ, z_open, 0});
+    s.push_back({n + " open", kStageDecorrelate, c.dt_prepare, c.compress_speed, 0, Segment::End::kReachZ, z_open, 0, {}});
     s.push_back({n + " shear", kStageDecorrelate, c.dt_prepare, 0, c.wall_speed, Segment::End::kSteps, 0,
-                 steps_for_strain(c.decorrelate_strain, c.wall_speed, c.dt_prepare, z_open)});
-    s.push_back({n + " close", kStageDecorrelate, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0});
+                 steps_for_strain(c.decorrelate_strain, c.wall_speed, c.dt_prepare, z_open), {}});
+    s.push_back({n + " close", kStageDecorrelate, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0, {}});
   }
   s.push_back({"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kSteps, 0,
-               steps_for_strain(c.strain_target, c.wall_speed, c.dt, c.z0)});
+               steps_for_strain(c.strain_target, c.wall_speed, c.dt, c.z0), {}});
   return s;
 }
 

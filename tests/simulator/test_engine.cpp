@@ -197,7 +197,9 @@ TEST(HeadOn, ObliqueFrictionalCollisionEnergyBalanceCloses) {
       std::printf("tau %g dt %g: kinetic lost %.6e J, damping %.6e J, tangential %.6e J (sliding %.6e J), residual %.3e\n",
                   tau, dt, k0 - kin(), damp, absorbed, fric, residual);
       EXPECT_LT(std::abs(residual), 2e-4);
-      if (previous != 0) EXPECT_LT(std::abs(residual), 0.5 * std::abs(previous));  // converges with dt
+      if (previous != 0) {
+        EXPECT_LT(std::abs(residual), 0.5 * std::abs(previous));  // converges with dt
+      }
       previous = residual;
     }
   }
