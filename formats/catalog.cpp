@@ -6,28 +6,18 @@
 #include <utility>
 
 #include "formats/h5.h"
+#include "formats/parameters.h"
 
 namespace formats {
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 [[noreturn]] void catalog_error(const std::string& path, const std::string& what) {
   throw FormatError(path + ": catalog: " + what);
 }
 
 void validate(const std::string& path, const Catalog& c) {
-  std::map<std::pair<std::string, std::string>, int> seen;
-  for (const auto& p : c.parameters) {
-    if (p.section.empty() || p.section == "." || p.section == ".." || p.section.find('/') != std::string::npos)
-      catalog_error(path, "parameter section '" + p.section + "' is not a valid group name (non-empty, no '/')");
-    if (p.key.empty() || p.key.find('/') != std::string::npos || ends_with(p.key, kUnitSuffix))
-      catalog_error(path, "parameter key '" + p.key + "' in [" + p.section +
-                              "] is not allowed (non-empty, no '/', not ending in '" + kUnitSuffix + "')");
-    if (++seen[{p.section, p.key}] > 1) catalog_error(path, "parameter [" + p.section + "] " + p.key + " given twice");
-  }
+  const std::string problem = parameter_problem(c.parameters);
+  if (!problem.empty()) catalog_error(path, problem);
   for (std::size_t k = 0; k < c.events.size(); ++k)
     if (c.events[k].type != 1 && c.events[k].type != 2)
       catalog_error(path, "event " + std::to_string(k) + " has type " + std::to_string(c.events[k].type) +
@@ -240,19 +230,7 @@ Catalog read_catalog(const std::string& path) {
 
   {
     h5::Group params = f.open_group(kGroupCatalogParameters);
-    for (const std::string& section : params.child_names()) {
-      h5::Group g = params.open_group(section);
-      for (const std::string& key : g.attribute_names()) {
-        if (ends_with(key, kUnitSuffix)) continue;
-        Parameter p;
-        p.section = section;
-        p.key = key;
-        p.value = g.string_attr(key);
-        const std::string unit_name = key + kUnitSuffix;
-        p.unit = g.has_attribute(unit_name) ? g.string_attr(unit_name) : "";
-        c.parameters.push_back(std::move(p));
-      }
-    }
+    c.parameters = read_parameter_groups(params);
   }
 
   const auto n = static_cast<std::size_t>(n_events);

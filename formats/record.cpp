@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "formats/h5.h"
+#include "formats/parameters.h"
 
 namespace formats {
 namespace {
@@ -68,10 +69,6 @@ hsize_t chunk_rows(Shape s) {
   }
 }
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 void describe(h5::Dataset& d, const char* unit, const char* description) {
   d.set_string_attr(kAttrUnit, unit);
   d.set_string_attr(kAttrDescription, description);
@@ -95,15 +92,8 @@ void validate_header(const std::string& path, const RecordHeader& h) {
   if (!(std::isfinite(h.box_x) && h.box_x > 0) || !(std::isfinite(h.box_y) && h.box_y > 0))
     header_error(path, "box_x and box_y must be finite and > 0 (got " + std::to_string(h.box_x) + ", " +
                            std::to_string(h.box_y) + ")");
-  std::map<std::pair<std::string, std::string>, int> seen;
-  for (const auto& p : h.parameters) {
-    if (p.section.empty() || p.section == "." || p.section == ".." || p.section.find('/') != std::string::npos)
-      header_error(path, "parameter section '" + p.section + "' is not a valid group name (non-empty, no '/')");
-    if (p.key.empty() || p.key.find('/') != std::string::npos || ends_with(p.key, kUnitSuffix))
-      header_error(path, "parameter key '" + p.key + "' in [" + p.section +
-                             "] is not allowed (non-empty, no '/', not ending in '" + kUnitSuffix + "')");
-    if (++seen[{p.section, p.key}] > 1) header_error(path, "parameter [" + p.section + "] " + p.key + " given twice");
-  }
+  const std::string problem = parameter_problem(h.parameters);
+  if (!problem.empty()) header_error(path, problem);
 }
 
 // Writes the whole layout of a fresh record: every group, attribute and dataset exists
@@ -211,19 +201,7 @@ struct OpenRecord {
 void read_parameters(const h5::File& f, RecordHeader& h) {
   h5::Group params = f.open_group(kGroupParameters);
   h.config_text = params.string_attr(kAttrConfigText);
-  for (const std::string& section : params.child_names()) {
-    h5::Group g = params.open_group(section);
-    for (const std::string& key : g.attribute_names()) {
-      if (ends_with(key, kUnitSuffix)) continue;
-      Parameter p;
-      p.section = section;
-      p.key = key;
-      p.value = g.string_attr(key);
-      const std::string unit_name = key + kUnitSuffix;
-      p.unit = g.has_attribute(unit_name) ? g.string_attr(unit_name) : "";
-      h.parameters.push_back(std::move(p));
-    }
-  }
+  h.parameters = read_parameter_groups(params);
 }
 
 void check_rows(const h5::Dataset& d, Shape shape, hsize_t n, const Counts& c) {
