@@ -17,6 +17,7 @@ add_library(quakes_core STATIC
   io/json.cpp
   io/output.cpp
   io/catalog_export.cpp
+  io/event_export.cpp
   app/options.cpp
   app/commands.cpp)
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})

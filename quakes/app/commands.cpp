@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "formats/catalog.h"
 #include "quakes/analysis/errors.h"
 #include "quakes/io/catalog_export.h"
+#include "quakes/io/event_export.h"
 #include "quakes/io/json.h"
 #include "quakes/io/output.h"
 #include "quakes/io/run.h"
@@ -414,6 +416,145 @@ void cmd_summary(const Options& o) {
   emit(o, text);
 }
 
+// The particles of events before and after them, for OVITO (event_export.h). The events
+// and their snapshots are those of `quakes catalog` with the same options.
+void cmd_export(const Options& o) {
+  namespace fs = std::filesystem;
+  const std::string& input = o.inputs[0];
+  const Analysis a = analyse(input, o, true);
+  const formats::Catalog c = catalog_of(a, o);
+  const std::size_t n_events = c.events.size();
+
+  std::vector<std::size_t> chosen;
+  std::vector<std::pair<std::size_t, std::string>> skipped;  // event, why
+  auto reason_of = [&](std::size_t k) {
+    const formats::CatalogEvent& e = c.events[k];
+    return missing_snapshot_reason(e.snapshot_before, e.snapshot_after, e.step_minus, e.step_plus, a.run.snapshot_steps);
+  };
+  if (!o.all_events) {
+    const auto k = static_cast<std::size_t>(o.event);
+    if (k >= n_events)
+      throw DataError(input + ": event " + std::to_string(k) + " out of range: " +
+                      (n_events == 0 ? std::string("no events were detected")
+                                     : std::to_string(n_events) + " events were detected (0.." +
+                                           std::to_string(n_events - 1) + ")") +
+                      " with these detection parameters");
+    const std::string why = reason_of(k);
+    if (!why.empty()) throw DataError(input + ": event " + std::to_string(k) + " cannot be exported: " + why);
+    chosen.push_back(k);
+  } else {
+    for (std::size_t k = 0; k < n_events; ++k) {
+      const std::string why = reason_of(k);
+      if (why.empty()) chosen.push_back(k);
+      else skipped.emplace_back(k, why);
+    }
+  }
+
+  const fs::path dir = o.output.empty() ? fs::path(fs::path(input).stem().string() + "_export") : fs::path(o.output);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw formats::FormatError(dir.string() + ": exists and is not a directory");
+  const bool created = !fs::exists(dir, ec);
+  if (created && !fs::create_directories(dir, ec))
+    throw formats::FormatError(dir.string() + ": cannot create the output directory: " + ec.message());
+  // Remove a directory this command made when it fails, so a failed export leaves nothing.
+  struct DirGuard {
+    fs::path path;
+    bool armed;
+    ~DirGuard() {
+      std::error_code e;
+      if (armed && fs::is_empty(path, e)) fs::remove(path, e);
+    }
+  } guard{dir, created};
+
+  std::vector<ParamEntry> ps = o.inc.entries();
+  append(ps, o.det.entries());
+  append(ps, derived_entries(a, true));
+  JsonWriter j;
+  j.begin_object();
+  json_input(j, a);
+  j.field("units", "SI (m, m/s, s, N, J)").field("box_x", a.run.box_x).field("box_y", a.run.box_y);
+  j.field("n_events", n_events).field("n_exported", chosen.size()).field("n_skipped", skipped.size());
+  j.field("selection", o.all_events ? std::string("all") : "event " + std::to_string(o.event));
+  j.key("events").begin_array();
+
+  {
+    OutputSet out;
+    const formats::RecordReader reader(input);
+    std::map<std::int64_t, formats::Snapshot> cache;  // the snapshots of the last event: its
+                                                      // after is often the next one's before
+    auto snapshot = [&](std::int64_t k) -> const formats::Snapshot& {
+      auto it = cache.find(k);
+      if (it != cache.end()) return it->second;
+      return cache.emplace(k, reader.snapshot(static_cast<std::size_t>(k))).first->second;
+    };
+    for (std::size_t k : chosen) {
+      const formats::CatalogEvent& e = c.events[k];
+      ExportEvent ev;
+      ev.index = k;
+      ev.type = e.type;
+      ev.step_minus = e.step_minus;
+      ev.step_plus = e.step_plus;
+      ev.t_minus = e.t_minus;
+      ev.t_plus = e.t_plus;
+      ev.strain_minus = e.strain_minus;
+      ev.strain_plus = e.strain_plus;
+      for (auto it = cache.begin(); it != cache.end();)
+        it = it->first < e.snapshot_before ? cache.erase(it) : std::next(it);
+      EventFrames f;
+      try {
+        f = build_event_frames(reader.header(), snapshot(e.snapshot_before), snapshot(e.snapshot_after), ev);
+      } catch (const formats::FormatError& err) {
+        throw formats::FormatError(input + ": event " + std::to_string(k) + ": " + err.what());
+      } catch (const DataError& err) {
+        throw DataError(input + ": event " + std::to_string(k) + ": " + err.what());
+      }
+      const std::string stem = event_file_stem(k);
+      out.stage_text((dir / (stem + ".xyz")).string(), event_extxyz(f));
+      out.stage_text((dir / (stem + ".dump")).string(), event_dump(f));
+      out.stage_text((dir / (stem + ".contacts.dump")).string(), event_dump_local(f));
+
+      double max_disp = 0;
+      for (std::size_t i = 0; i < f.id.size(); ++i)
+        max_disp = std::max(max_disp, std::hypot(f.displacement[3 * i], f.displacement[3 * i + 1], f.displacement[3 * i + 2]));
+      j.begin_object().field("index", k).field("type", static_cast<int>(e.type));
+      j.field("type_name", e.type == 1 ? "I" : "II");
+      j.field("step_minus", e.step_minus).field("step_plus", e.step_plus);
+      j.field("t_minus", e.t_minus).field("t_plus", e.t_plus);
+      j.field("strain_minus", e.strain_minus).field("strain_plus", e.strain_plus);
+      j.field("dn_C", e.dn_C).field("energy_drop_J", e.energy_drop_J);
+      j.field("snapshot_before", e.snapshot_before).field("snapshot_after", e.snapshot_after);
+      j.field("snapshot_step_before", f.before.step).field("snapshot_step_after", f.after.step);
+      j.field("snapshot_time_before", f.before.time).field("snapshot_time_after", f.after.time);
+      j.field("snapshot_strain_before", f.before.strain).field("snapshot_strain_after", f.after.strain);
+      j.field("n_particles", f.id.size());
+      j.field("n_contacts_before", f.before.id_a.size()).field("n_contacts_after", f.after.id_a.size());
+      j.field("max_displacement", max_disp);
+      j.field("xyz", stem + ".xyz").field("dump", stem + ".dump").field("contacts_dump", stem + ".contacts.dump");
+      j.end_object();
+    }
+    j.end_array();
+    j.key("skipped").begin_array();
+    for (const auto& [k, why] : skipped) j.begin_object().field("index", k).field("reason", why).end_object();
+    j.end_array();
+    json_parameters(j, ps);
+    j.end_object();
+    out.add_text((dir / "export.json").string(), j.str() + "\n");
+    out.add_text((dir / "README.txt").string(), export_readme());
+    out.commit();
+  }
+  guard.armed = false;
+
+  if (!skipped.empty()) {
+    std::string line = "quakes export: skipped " + std::to_string(skipped.size()) + " of " + std::to_string(n_events) +
+                       " events without snapshots on both sides:";
+    for (std::size_t i = 0; i < skipped.size(); ++i)
+      line += (i ? "; " : " ") + std::string("event ") + std::to_string(skipped[i].first) + " (" + skipped[i].second + ")";
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::printf("%s: %zu of %zu events exported -> %s\n", a.run.name.c_str(), chosen.size(), n_events, dir.string().c_str());
+}
+
 }  // namespace
 
 void run_command(const Options& o) {
@@ -424,6 +565,7 @@ void run_command(const Options& o) {
   else if (o.command == "stats") cmd_stats(o);
   else if (o.command == "catalog") cmd_catalog(o);
   else if (o.command == "summary") cmd_summary(o);
+  else if (o.command == "export") cmd_export(o);
   else throw InputError("unknown command '" + o.command + "'");
 }
 

@@ -22,6 +22,7 @@ const char* kUsage =
     "  stats       CCDFs, power-law fits, model comparison, b-value, threshold sweep (JSON)\n"
     "  catalog     HDF5 event catalog and its CSV twin\n"
     "  summary     one line per run; --json: one JSON object per run\n"
+    "  export      particles of events before and after (extended XYZ, LAMMPS dumps) for OVITO\n"
     "`quakes <command> --help` lists the options of a command.";
 
 std::vector<double> parse_list(const std::string& text, const std::string& name) {
@@ -50,10 +51,10 @@ Options parse_command_line(int argc, char** argv) {
     o.help_text = kUsage;
     return o;
   }
-  const std::vector<std::string> known = {"increments", "detect", "regime", "spectrum", "stats", "catalog", "summary"};
+  const std::vector<std::string> known = {"increments", "detect", "regime", "spectrum", "stats", "catalog", "summary", "export"};
   if (std::find(known.begin(), known.end(), o.command) == known.end())
     throw InputError("unknown command '" + o.command + "' (expected increments, detect, regime, spectrum, stats, "
-                     "catalog or summary; see quakes --help)");
+                     "catalog, summary or export; see quakes --help)");
   const std::string& c = o.command;
   const bool uses_inc = c != "spectrum", uses_det = c != "spectrum" && c != "increments";
   const bool uses_reg = c == "regime" || c == "summary", uses_spec = c == "spectrum", uses_stats = c == "stats";
@@ -61,13 +62,17 @@ Options parse_command_line(int argc, char** argv) {
   std::string sweep;
   po::options_description general("general");
   general.add_options()("help,h", "this help")("output,o", po::value(&o.output),
-                                                c == "catalog" ? "HDF5 catalog to write (required)"
-                                                               : "file to write instead of stdout");
+                                                c == "catalog"  ? "HDF5 catalog to write (required)"
+                                                : c == "export" ? "directory to write (default: <record stem>_export)"
+                                                                : "file to write instead of stdout");
   if (c == "increments")
     general.add_options()("series", po::value(&o.series_out), "CSV of the increment series to write")(
         "cdf", po::value(&o.cdf_out), "CSV of the CDF of drho_EE/mean(rho_EE) to write");
   if (c == "catalog") general.add_options()("csv", po::value(&o.csv_out), "CSV twin (default: output with .csv)");
   if (c == "summary") general.add_options()("json", po::bool_switch(&o.json), "one JSON object per run");
+  if (c == "export")
+    general.add_options()("event", po::value(&o.event), "the event to export (its index in `quakes detect`, from 0)")(
+        "all", po::bool_switch(&o.all_events), "export every event that has snapshots on both sides");
 
   po::options_description inc("increments");
   inc.add_options()("increments.dt_q", po::value(&o.inc.dt_q)->default_value(o.inc.dt_q, exact_text(o.inc.dt_q)),
@@ -144,7 +149,8 @@ Options parse_command_line(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::ostringstream ss;
-    ss << "usage: quakes " << c << " [options] RECORD" << (c == "summary" ? "..." : "") << "\n" << all;
+    ss << "usage: quakes " << c << " [options] RECORD" << (c == "summary" ? "..." : "")
+       << (c == "export" ? " (--event K | --all)" : "") << "\n" << all;
     o.help = true;
     o.help_text = ss.str();
     return o;
@@ -154,6 +160,11 @@ Options parse_command_line(int argc, char** argv) {
   if (c != "summary" && o.inputs.size() > 1)
     throw InputError("quakes " + c + " takes one record (got " + std::to_string(o.inputs.size()) + ")");
   if (c == "catalog" && o.output.empty()) throw InputError("quakes catalog: --output (-o) is required");
+  if (c == "export") {
+    const bool one = vm.count("event") > 0;
+    if (one == o.all_events) throw InputError("quakes export: give exactly one of --event K and --all");
+    if (one && o.event < 0) throw InputError("quakes export: --event must be >= 0 (got " + std::to_string(o.event) + ")");
+  }
   o.inc.validate();
   o.det.validate();
   o.reg.validate();

@@ -2,6 +2,7 @@
 // paths and the parameters of the analyses it runs (each with its default, see README).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,14 @@
 namespace quakes {
 
 struct Options {
-  std::string command;              // increments | detect | regime | spectrum | stats | catalog | summary
+  std::string command;              // increments | detect | regime | spectrum | stats | catalog | summary | export
   std::vector<std::string> inputs;  // run records
-  std::string output;               // -o; empty = stdout (catalog: required)
+  std::string output;               // -o; empty = stdout (catalog: required; export: a directory)
   std::string series_out, cdf_out;  // increments --series, --cdf
   std::string csv_out;              // catalog --csv (default: output with .csv)
   bool json = false;                // summary --json
+  std::int64_t event = -1;          // export --event (-1: not given)
+  bool all_events = false;          // export --all
   bool help = false;
   std::string help_text;
   IncrementParams inc;

@@ -21,6 +21,10 @@ class OutputSet {
 
   // Text written to <path>.tmp at commit.
   void add_text(const std::string& path, std::string content);
+  // Text written to <path>.tmp now and renamed at commit with the rest: for a command that
+  // writes many large files (quakes export), so that their text need not be held at once.
+  // Throws formats::FormatError naming the file.
+  void stage_text(const std::string& path, const std::string& content);
   // A file produced by a callback that writes it (atomically) itself, e.g. the HDF5 catalog;
   // it runs after the text temporaries are written and before they are renamed.
   void add_writer(const std::string& path, std::function<void(const std::string& path)> write);
@@ -29,6 +33,7 @@ class OutputSet {
 
  private:
   std::vector<std::pair<std::string, std::string>> m_texts;
+  std::vector<std::string> m_staged;  // paths whose <path>.tmp is already written
   std::vector<std::pair<std::string, std::function<void(const std::string&)>>> m_writers;
   std::vector<std::string> m_temporaries;
 };

@@ -5,7 +5,7 @@ set(TINY_FOR_QUAKES "${CMAKE_CURRENT_BINARY_DIR}/tiny_for_quakes.h5")
 
 add_executable(test_quakes
   test_increments.cpp test_detect.cpp test_regime.cpp test_spectrum.cpp test_stats.cpp
-  test_catalog.cpp test_cli.cpp)
+  test_catalog.cpp test_cli.cpp test_export.cpp)
 target_include_directories(test_quakes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_quakes PRIVATE quakes_core GTest::gtest_main)
 target_compile_definitions(test_quakes PRIVATE FORMATS_SCHEMA_MD="${QUAKES_SCHEMA_MD}"
@@ -20,7 +20,7 @@ add_test(NAME quakes_tiny_record
           --output.file=${TINY_FOR_QUAKES} --protocol.strain_target=0.5)
 set_tests_properties(quakes_tiny_record PROPERTIES FIXTURES_SETUP quakes_tiny TIMEOUT 300)
 
-add_executable(test_quakes_real test_real.cpp)
+add_executable(test_quakes_real test_real.cpp test_export_real.cpp)
 target_include_directories(test_quakes_real PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_quakes_real PRIVATE quakes_core GTest::gtest_main)
 target_compile_definitions(test_quakes_real PRIVATE QUAKES_BIN="$<TARGET_FILE:quakes>"
