@@ -1,5 +1,6 @@
 #include "simulator/app/config.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -79,16 +80,21 @@ std::vector<OptionSpec> option_table(Config& c) {
   };
 }
 
+// The shortest text that reads back as the same value (so the resolved INI re-runs exactly).
 std::string to_text(const Target& t) {
   std::ostringstream s;
-  s.precision(17);
   std::visit(
       [&](auto* p) {
         using T = std::decay_t<decltype(*p)>;
-        if constexpr (std::is_same_v<T, bool>)
+        if constexpr (std::is_same_v<T, bool>) {
           s << (*p ? "true" : "false");
-        else
+        } else if constexpr (std::is_same_v<T, double>) {
+          char buf[32];
+          const auto r = std::to_chars(buf, buf + sizeof buf, *p);
+          s << std::string(buf, r.ptr);
+        } else {
           s << *p;
+        }
       },
       t);
   return s.str();
