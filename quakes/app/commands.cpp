@@ -148,10 +148,19 @@ RegimeResult regime_of(const Analysis& a, const Options& o) {
 
 // ---------------------------------------------------------------------------------------
 
+// Every parameter behind an output: the increments', then the given sections', then the
+// numbers derived from the run (with or without the detection's).
+template <class... Sections>
+std::vector<ParamEntry> parameters_of(const Options& o, const Analysis& a, bool with_detection, const Sections&... s) {
+  std::vector<ParamEntry> ps = o.inc.entries();
+  (append(ps, s.entries()), ...);
+  append(ps, derived_entries(a, with_detection));
+  return ps;
+}
+
 void cmd_increments(const Options& o) {
   const Analysis a = analyse(o.inputs[0], o, false);
-  std::vector<ParamEntry> ps = o.inc.entries();
-  append(ps, derived_entries(a, false));
+  std::vector<ParamEntry> ps = parameters_of(o, a, false);
   const IncrementResult& r = a.inc;
   JsonWriter j;
   j.begin_object();
@@ -189,9 +198,7 @@ void cmd_increments(const Options& o) {
 }
 
 formats::Catalog catalog_of(const Analysis& a, const Options& o) {
-  std::vector<ParamEntry> ps = o.inc.entries();
-  append(ps, o.det.entries());
-  append(ps, derived_entries(a, true));
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det);
   return build_catalog(a.run, a.id, a.det, ps, toolkit_version());
 }
 
@@ -216,10 +223,7 @@ void cmd_catalog(const Options& o) {
 void cmd_regime(const Options& o) {
   const Analysis a = analyse(o.inputs[0], o, true);
   const RegimeResult g = regime_of(a, o);
-  std::vector<ParamEntry> ps = o.inc.entries();
-  append(ps, o.det.entries());
-  append(ps, o.reg.entries());
-  append(ps, derived_entries(a, true));
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg);
   JsonWriter j;
   j.begin_object();
   json_input(j, a);
@@ -334,10 +338,7 @@ void cmd_stats(const Options& o) {
                   fits[1].reason + ")";
   const std::vector<SweepPoint> sweep = threshold_sweep(a.run.time, a.run.strain, a.run.n_C, a.run.rho_EE, o.inc, o.det, o.stats);
 
-  std::vector<ParamEntry> ps = o.inc.entries();
-  append(ps, o.det.entries());
-  append(ps, o.stats.entries());
-  append(ps, derived_entries(a, true));
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.stats);
   JsonWriter j;
   j.begin_object();
   json_input(j, a);
@@ -380,10 +381,7 @@ void cmd_summary(const Options& o) {
   for (const std::string& path : o.inputs) {
     const Analysis a = analyse(path, o, true);
     const RegimeResult g = regime_of(a, o);
-    std::vector<ParamEntry> ps = o.inc.entries();
-    append(ps, o.det.entries());
-    append(ps, o.reg.entries());
-    append(ps, derived_entries(a, true));
+    std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg);
     JsonWriter j;
     j.begin_object();
     json_input(j, a);
@@ -467,9 +465,7 @@ void cmd_export(const Options& o) {
     }
   } guard{dir, created};
 
-  std::vector<ParamEntry> ps = o.inc.entries();
-  append(ps, o.det.entries());
-  append(ps, derived_entries(a, true));
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det);
   JsonWriter j;
   j.begin_object();
   json_input(j, a);
