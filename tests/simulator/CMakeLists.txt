@@ -11,3 +11,8 @@ foreach(t test_contact test_engine test_run test_lammps_parity test_extreme)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
+
+# A real crash (SIGKILL inside the shear stage) and resume, against an uninterrupted run.
+add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300)

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A real crash: shearsim is killed with SIGKILL in the middle of its shear stage, resumed from
+# its last checkpoint, and must end in the same state, bit for bit, as a run that was never
+# interrupted; the killed run's record must read back (quakes reads it) and the resumed one
+# must hold the same time series. Usage: kill_and_resume.sh BUILD_BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin="$1"
+src="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+opts=(--config "$src/simulator/scenes/tiny.ini" --protocol.strain_target=0.3 --output.checkpoint_every=2000
+      --output.snapshot_every=4000 --output.progress_seconds=0)
+"$bin/shearsim" "${opts[@]}" --output.file="$work/straight.h5" --output.checkpoint="$work/straight.ckpt.h5"
+
+"$bin/shearsim" "${opts[@]}" --output.file="$work/killed.h5" --output.checkpoint="$work/killed.ckpt.h5" &
+pid=$!
+# wait until the run is well into its shear stage (stage 3 starts after ~52,800 steps)
+for _ in $(seq 600); do
+  sleep 0.1
+  if [ -f "$work/killed.ckpt.h5" ]; then
+    step=$(h5dump -a /step "$work/killed.ckpt.h5" 2>/dev/null | awk '/\(0\)/ {print $2}')
+    if [ -n "$step" ] && [ "$step" -gt 70000 ]; then break; fi
+  fi
+done
+kill -9 "$pid"
+wait "$pid" 2>/dev/null || true
+echo "killed at checkpoint step ${step:-none}"
+[ -n "${step:-}" ] || { echo "no checkpoint inside the shear stage before the kill"; exit 1; }
+# the record of the killed run reads back up to its last flush
+"$bin/quakes" summary --json "$work/killed.h5" > /dev/null
+"$bin/shearsim" --resume "$work/killed.ckpt.h5" --output.progress_seconds=0
+for d in /particles/position /particles/velocity /particles/spin /history/xi /accumulators; do
+  h5diff -d 0 "$work/straight.ckpt.h5" "$work/killed.ckpt.h5" "$d" "$d" > /dev/null ||
+    { echo "final state differs in $d"; exit 1; }
+done
+for o in n_C rho_EE shear_stress strain energy_residual; do
+  h5diff -d 0 "$work/straight.h5" "$work/killed.h5" /observables/$o/value /observables/$o/value > /dev/null ||
+    { echo "time series $o differs"; exit 1; }
+done
+echo "resumed run equals the uninterrupted one"
