@@ -41,6 +41,7 @@ class EngineImpl final : public Engine {
     time += dt;
     check_step(do_tally);
     second_half(p, dt);
+    audit_powers();
   }
 
   void collect_contacts(ContactSink& sink, StepTally& t) override {
@@ -103,6 +104,20 @@ double margin_of(double dt, double k_n, double tau, double sqrt_dr, double m) {
   return dt * omega / (2.0 * (std::sqrt(1.0 + z * z) - z));
 }
 }  // namespace
+
+void Engine::audit_powers() {
+  // Velocity Verlet read as leapfrog: K(n+3/2) - K(n+1/2) = dt sum F(n+1) . v(n+1) exactly, with
+  // v(n+1) the full-step velocity. So the damping and tangential forces of this step, dotted
+  // with the full-step velocities of all spheres (walls included), are the energy the scheme
+  // removes through them; the pair loop's half-step estimate would be first order only.
+  double p_damp = 0, p_tang = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    p_damp += p.f_damp[k].dot(p.v[k]);
+    p_tang += p.f_tang[k].dot(p.v[k]) + p.t[k].dot(p.w[k]);
+  }
+  tally.e_damping = -p_damp * dt;
+  tally.e_tangential = -p_tang * dt;
+}
 
 double Engine::stability_margin(double sqrt_dr) const {
   return margin_of(dt, contact.k_n, contact.tau, sqrt_dr, m_m_pair);

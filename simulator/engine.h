@@ -81,6 +81,8 @@ class Engine {
 
  protected:
   void check_step(bool tallied);
+  // Energy removed this step by damping and by tangential forces (into tally).
+  void audit_powers();
   std::vector<double> m_s_sum;  // per-sphere sum of sqrt(delta R_ij), tally steps
 
  private:

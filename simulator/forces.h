@@ -27,9 +27,9 @@ namespace sim {
 // Statistics of one force evaluation.
 struct StepTally {
   // every step
-  double e_damping = 0;          // J dissipated by normal damping over this step
+  double e_damping = 0;          // J dissipated by normal damping over this step (set by the engine)
   double e_friction = 0;         // J dissipated by sliding over this step
-  double e_tangential = 0;       // J absorbed by tangential forces over this step, -F_T . v_T dt
+  double e_tangential = 0;       // J absorbed by tangential forces over this step (set by the engine)
   double max_sqrt_dr = 0;        // largest sqrt(delta R_ij), m (stiffness and damping follow)
   double max_overlap_ratio = 0;  // largest delta / min(R_i, R_j)
   std::uint32_t worst_i = 0, worst_j = 0;  // pair of the largest overlap ratio
@@ -51,7 +51,7 @@ struct ContactSink {
 
 // Per-thread force buffers of the threaded force loop (kept between steps).
 struct ForceScratch {
-  std::vector<std::vector<Vec3>> f, t;
+  std::vector<std::vector<Vec3>> f, t, fd, ft;
   std::vector<std::vector<double>> s;  // per-sphere sums of sqrt(delta R_ij), tally steps
   std::vector<StepTally> tally;
   std::vector<ContactSink> sink;
@@ -62,7 +62,8 @@ struct ForceScratch {
 // step, 0 for the set-up evaluation (as LAMMPS's setup leaves histories untouched).
 template <bool kTally, class Law>
 void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt_history, std::size_t i_begin,
-                 std::size_t i_end, Vec3* f, Vec3* t, double* s_sum, StepTally& tally_out, ContactSink* sink) {
+                 std::size_t i_end, Vec3* f, Vec3* t, Vec3* fd, Vec3* ft, double* s_sum, StepTally& tally_out,
+                 ContactSink* sink) {
   // Accumulate on the stack: threads' tallies sit side by side in memory (false sharing).
   StepTally tally{};
   using contact::Geometry;
@@ -75,7 +76,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
   for (std::size_t i = i_begin; i < i_end; ++i) {
     const Vec3 xi_pos = p.x[i];
     const double ri = p.radius[i];
-    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero(), fdi = Vec3::Zero(), fti = Vec3::Zero();
     for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k) {
       const std::uint32_t j = nbr[k];
       const Vec3 d = xi_pos - p.x[j] + shift[k];
@@ -105,13 +106,16 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
       const Vec3 fpair = res.f_n * g.n + res.f_t;
       fi += fpair;
       f[j] -= fpair;
+      const Vec3 fdamp = (res.f_n - res.f_elastic) * g.n;
+      fdi += fdamp;
+      fd[j] -= fdamp;
       if constexpr (Law::has_history) {
         const Vec3 tq = -g.n.cross(res.f_t);
         ti += ri * tq;
         t[j] += rj * tq;
-        tally.e_tangential -= res.f_t.dot(g.v_t) * dt_history;
+        fti += res.f_t;
+        ft[j] -= res.f_t;
       }
-      tally.e_damping += res.p_damping * dt_history;
       tally.e_friction += res.e_friction;
       tally.n_clamped += res.clamped;
       tally.max_sqrt_dr = std::max(tally.max_sqrt_dr, g.sqrt_dr);
@@ -149,14 +153,14 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
     }
     f[i] += fi;
     t[i] += ti;
+    fd[i] += fdi;
+    ft[i] += fti;
   }
   tally_out = tally;
 }
 
 inline void merge_tally(StepTally& into, const StepTally& a) {
-  into.e_damping += a.e_damping;
   into.e_friction += a.e_friction;
-  into.e_tangential += a.e_tangential;
   into.n_clamped += a.n_clamped;
   into.max_sqrt_dr = std::max(into.max_sqrt_dr, a.max_sqrt_dr);
   if (a.max_overlap_ratio > into.max_overlap_ratio) {
@@ -194,16 +198,21 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
   for (std::size_t k = 0; k < n; ++k) {
     p.f[k].setZero();
     p.t[k].setZero();
+    p.f_damp[k].setZero();
+    p.f_tang[k].setZero();
   }
   if constexpr (kTally) s_sum.assign(n, 0.0);
   tally = StepTally{};
   if (n_threads <= 1 || scratch == nullptr) {
-    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), s_sum.data(), tally, sink);
+    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), p.f_damp.data(),
+                        p.f_tang.data(), s_sum.data(), tally, sink);
     return;
   }
   const auto nt = static_cast<std::size_t>(n_threads);
   scratch->f.resize(nt);
   scratch->t.resize(nt);
+  scratch->fd.resize(nt);
+  scratch->ft.resize(nt);
   scratch->s.resize(nt);
   scratch->tally.assign(nt, StepTally{});
   scratch->sink.resize(nt);
@@ -216,8 +225,12 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
 #endif
     auto& fb = scratch->f[th];
     auto& tb = scratch->t[th];
+    auto& fdb = scratch->fd[th];
+    auto& ftb = scratch->ft[th];
     fb.assign(n, Vec3::Zero());
     tb.assign(n, Vec3::Zero());
+    fdb.assign(n, Vec3::Zero());
+    ftb.assign(n, Vec3::Zero());
     const std::size_t lo = thread_range_begin(p.n_mobile, th, nt), hi = thread_range_begin(p.n_mobile, th + 1, nt);
     ContactSink* my_sink = nullptr;
     if (sink) {
@@ -226,17 +239,22 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
     }
     auto& sb = scratch->s[th];
     if constexpr (kTally) sb.assign(n, 0.0);
-    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), sb.data(), scratch->tally[th], my_sink);
+    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), fdb.data(), ftb.data(), sb.data(),
+                        scratch->tally[th], my_sink);
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < n; ++k) {
-      Vec3 fs = Vec3::Zero(), ts = Vec3::Zero();
+      Vec3 fs = Vec3::Zero(), ts = Vec3::Zero(), fds = Vec3::Zero(), fts = Vec3::Zero();
       for (std::size_t u = 0; u < nt; ++u) {
         fs += scratch->f[u][k];
         ts += scratch->t[u][k];
+        fds += scratch->fd[u][k];
+        fts += scratch->ft[u][k];
       }
       p.f[k] = fs;
       p.t[k] = ts;
+      p.f_damp[k] = fds;
+      p.f_tang[k] = fts;
       if constexpr (kTally) {
         double ss = 0;
         for (std::size_t u = 0; u < nt; ++u) ss += scratch->s[u][k];

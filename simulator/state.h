@@ -47,6 +47,9 @@ struct Particles {
   std::vector<double> inv_mass;     // 1/kg, mobile only meaningful
   std::vector<double> inv_inertia;  // 1/(kg m^2), 1 / (2/5 m R^2)
   std::vector<Vec3> x, v, w, f, t;  // position, velocity, spin, force, torque
+  // The parts of f from normal damping and from tangential forces (t is tangential alone),
+  // for the energy audit: their power at full-step velocities is what the scheme dissipates.
+  std::vector<Vec3> f_damp, f_tang;
 
   std::size_t size() const { return x.size(); }
   bool is_wall(std::size_t i) const { return i >= n_mobile; }

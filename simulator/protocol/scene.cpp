@@ -40,6 +40,8 @@ void finish_particles(Particles& p) {
   p.w.resize(n, Vec3::Zero());
   p.f.assign(n, Vec3::Zero());
   p.t.assign(n, Vec3::Zero());
+  p.f_damp.assign(n, Vec3::Zero());
+  p.f_tang.assign(n, Vec3::Zero());
   p.inv_mass.assign(n, 0.0);
   p.inv_inertia.assign(n, 0.0);
   for (std::size_t i = 0; i < p.n_mobile; ++i) {

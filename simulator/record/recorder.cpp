@@ -117,8 +117,10 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
 void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double strain, double shear_rate,
                           const ContactSink* sink) {
   const StepTally& t = e.tally;
+  // Leapfrog form, like the dissipation terms (Engine::audit_powers): dt times this step's
+  // power; prev_power is kept for the checkpoint layout.
   const double power = wall_power(e);
-  if (e.step_count > 0) a.work_walls += 0.5 * e.dt * (a.prev_power + power);
+  if (e.step_count > 0) a.work_walls += e.dt * power;
   a.prev_power = power;
   a.diss_damping += t.e_damping;
   a.diss_friction += t.e_friction;

@@ -28,6 +28,8 @@ Particles two_spheres(double ri, double rj, const Vec3& xi, const Vec3& xj) {
   p.w = p.v;
   p.f = p.v;
   p.t = p.v;
+  p.f_damp = p.v;
+  p.f_tang = p.v;
   p.inv_mass = {1e3, 1e3};
   p.inv_inertia = {1 / (0.4e-3 * ri * ri), 1 / (0.4e-3 * rj * rj)};
   return p;

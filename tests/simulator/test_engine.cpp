@@ -165,7 +165,7 @@ TEST(Engine, StopsWhenTheOverlapBoundIsPassed) {
 
 TEST(HeadOn, ObliqueFrictionalCollisionEnergyBalanceCloses) {
   // kinetic energy lost = damping dissipation + work absorbed by the tangential forces, up to
-  // the time-integration error, which must shrink with dt
+  // the time-integration error, which must shrink with dt at second order
   for (double tau : {0.0, 1e-3}) {
     double previous = 0;
     for (double dt : {4e-7, 1e-7}) {
@@ -196,9 +196,10 @@ TEST(HeadOn, ObliqueFrictionalCollisionEnergyBalanceCloses) {
       const double residual = (k0 - kin() - damp - absorbed) / k0;
       std::printf("tau %g dt %g: kinetic lost %.6e J, damping %.6e J, tangential %.6e J (sliding %.6e J), residual %.3e\n",
                   tau, dt, k0 - kin(), damp, absorbed, fric, residual);
-      EXPECT_LT(std::abs(residual), 2e-4);
+      EXPECT_LT(std::abs(residual), 1e-7);
       if (previous != 0) {
-        EXPECT_LT(std::abs(residual), 0.5 * std::abs(previous));  // converges with dt
+        // second order: a quarter of the step gives at least ten times less (measured 16-53x)
+        EXPECT_LT(std::abs(residual), 0.1 * std::abs(previous));
       }
       previous = residual;
     }

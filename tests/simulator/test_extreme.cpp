@@ -93,7 +93,7 @@ TEST_P(Extreme, RunsFiniteOrIsRefusedUpFront) {
   }
   const auto margin = r.observable("stability_margin").value;
   for (double m : margin) EXPECT_LT(m, 1.0);
-  EXPECT_LT(std::abs(s.integration_residual), 0.1) << c.name;
+  EXPECT_LT(std::abs(s.integration_residual), 2e-3) << c.name;  // measured 3e-5 to 4e-4
   std::printf("%-22s n_C(end) %.3f  residuals: SPEC %.2e, integration %.2e, max margin %.3f\n", c.name,
               r.observable("n_C").value.back(), s.energy_residual, s.integration_residual,
               *std::max_element(margin.begin(), margin.end()));
@@ -153,7 +153,7 @@ TEST(ExtremeStiff, KnTimes1000RunsFromAPreparedStateAtAnAcceptedDt) {
   const double residual = (e0 - (en.e_n + en.e_k) - out) / e0;
   std::printf("K_N x 1000 at dt = %g s: initial energy %.4g J, residual %.2e, margin %.3f\n", dt, e0, residual,
               e->stability_margin(e->tally.max_sqrt_dr));
-  EXPECT_LT(std::abs(residual), 0.05);
+  EXPECT_LT(std::abs(residual), 1e-3);  // measured 2.6e-5
 }
 
 TEST(ExtremeStop, DensestPackingCompressedWithFrictionStopsCleanlyAtTheOverlapBound) {
