@@ -90,6 +90,18 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const
     row.max_margin = std::max(row.max_margin, r[formats::kStabilityMargin]);
   });
   Audit audit;
+  {  // the balance starts from the energies of the restored state, not of the first sample
+    StepTally t0;
+    ContactSink unused;
+    e->collect_contacts(unused, t0);
+    const StepTally keep = e->tally;
+    e->tally = t0;
+    const Energies en = Recorder::energies(*e);
+    e->tally = keep;
+    audit.e_ref = en.e_n + en.e_t + en.e_k;
+    audit.e_t_ref = en.e_t;
+    audit.e_ref_set = true;
+  }
   const std::int64_t step0 = e->step_count;
   double strain = ck.strain;
   const auto t0 = std::chrono::steady_clock::now();
