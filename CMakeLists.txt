@@ -35,14 +35,13 @@ find_package(GTest QUIET)
 require_pkg(GTest_FOUND "GoogleTest" "libgtest-dev")
 find_package(OpenMP QUIET COMPONENTS CXX)
 
-# Code version stored in every record and checkpoint.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GIT_DESCRIBE)
-  set(GIT_DESCRIBE "unknown")
-endif()
-set(CODE_VERSION "${PROJECT_VERSION}+${GIT_DESCRIBE}")
+# Code version stored in every record, checkpoint and catalog: generated at build time
+# (code_version.h), so it names the commit actually built.
+add_custom_target(code_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/code_version.h
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/code_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/code_version.h
+  COMMENT "code version")
 
 add_subdirectory(formats)
 add_subdirectory(simulator)

@@ -23,7 +23,8 @@ add_library(quakes_core STATIC
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
 target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options)
-target_compile_definitions(quakes_core PRIVATE CODE_VERSION="${CODE_VERSION}")
+target_include_directories(quakes_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(quakes_core code_version)
 
 add_executable(quakes app/main.cpp)
 target_link_libraries(quakes PRIVATE quakes_core)

@@ -17,9 +17,7 @@
 #include "quakes/io/run.h"
 #include "quakes/io/sha256.h"
 
-#ifndef CODE_VERSION
-#define CODE_VERSION "unknown"
-#endif
+#include "code_version.h"
 
 namespace quakes {
 

@@ -1,3 +1,4 @@
+#include "code_version.h"
 #include "simulator/record/recorder.h"
 
 #include <algorithm>
