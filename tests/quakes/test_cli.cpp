@@ -16,6 +16,7 @@
 
 using testutil::Json;
 using testutil::parse_json;
+using testutil::expect_one_line_error;
 using testutil::run;
 using testutil::TempDir;
 
@@ -42,13 +43,6 @@ std::size_t count_lines(const std::string& s, bool skip_comments) {
     start = end + 1;
   }
   return n;
-}
-
-void expect_one_line_error(const testutil::CommandResult& r, int rc, const std::string& part) {
-  EXPECT_EQ(r.rc, rc) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 using testutil::Json;
 using testutil::parse_json;
+using testutil::expect_one_line_error;
 using testutil::run;
 using testutil::TempDir;
 
@@ -105,13 +106,6 @@ std::vector<double> numbers_of(const std::string& line) {
   std::string w;
   while (in >> w) v.push_back(std::strtod(w.c_str(), nullptr));
   return v;
-}
-
-void expect_one_line_error(const testutil::CommandResult& r, int rc, const std::string& part) {
-  EXPECT_EQ(r.rc, rc) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -63,6 +64,14 @@ inline CommandResult run(const std::string& cmd, const TempDir& dir) {
   fs::remove(out);
   fs::remove(err);
   return r;
+}
+
+// A refused command: exit code rc, one line on stderr containing part, nothing on stdout.
+inline void expect_one_line_error(const CommandResult& r, int rc, const std::string& part) {
+  EXPECT_EQ(r.rc, rc) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 // ---------------------------------------------------------------------------------------
