@@ -32,7 +32,10 @@ struct OptionSpec {
 std::vector<OptionSpec> option_table(Config& c) {
   ContactParams& k = c.contact;
   return {
-      {"scene.phi", &c.phi, "1", "(0, 0.9)", "packing fraction; Z0 = mobile volume / (X0 Y0 phi)"},
+      {"scene.phi", &c.phi, "1", "(0, 0.9)", "packing fraction in scene.phi_convention; sets Z0"},
+      {"scene.phi_convention", &c.phi_convention, "", "paper | mobile",
+       "paper: phi = (V_mobile + half of every wall sphere) / (X0 Y0 Z0), as the paper counts; "
+       "mobile: phi = V_mobile / (X0 Y0 Z0)"},
       {"scene.n_small", &c.n_small, "1", ">= 0", "N_A, spheres of diameter 0.9 d"},
       {"scene.n_large", &c.n_large, "1", ">= 0", "N_B, spheres of diameter 1.1 d"},
       {"scene.d", &c.d, "m", "> 0", "wall-sphere diameter, lattice spacing and length unit l"},
@@ -49,7 +52,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"contact.alpha", &k.alpha, "1", "> 0", "Stribeck exponent"},
       {"contact.limit_damping", &k.limit_damping, "", "true | false", "clamp attractive normal forces to 0"},
       {"protocol.seed", &c.seed, "1", "any", "seed of the random placement"},
-      {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]", "packing fraction of the oversized placement box"},
+      {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]",
+       "mobile-sphere packing fraction of the oversized placement box"},
       {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
       {"protocol.compress_model", &c.compress_model, "", "same | ch | sh | frictionless",
        "contact law during the compression (same = contact.model); frictionless packs denser before jamming"},
@@ -147,7 +151,9 @@ Cli parse_command_line(int argc, const char* const* argv) {
   general.add_options()("help,h", "list every option with unit, default and allowed range")(
       "config", po::value<std::string>(&config_file), "INI file with the scene")(
       "resume", po::value<std::string>(&cli.resume), "continue the run saved in this checkpoint")(
-      "output", po::value<std::string>(), "HDF5 record (same as --output.file)");
+      "output", po::value<std::string>(), "HDF5 record (same as --output.file)")(
+      "dry-run", "validate, print the resolved options and derived quantities (Z0, phi, dt limit, steps per stage) "
+                 "as key = value lines, and exit without running");
   po::options_description scene = describe(table);
   po::options_description all;
   all.add(general).add(scene);
@@ -174,6 +180,8 @@ Cli parse_command_line(int argc, const char* const* argv) {
     rethrow_po(e);
   }
   if (vm.count("output")) cli.config.output = vm["output"].as<std::string>();
+  cli.dry_run = vm.count("dry-run") > 0;
+  if (cli.dry_run && !cli.resume.empty()) throw std::invalid_argument("--dry-run takes a new run (--config), not --resume");
   if (cli.resume.empty()) {
     validate(cli.config);
     cli.resolved_ini = resolved_text(table);
@@ -213,6 +221,7 @@ Config parse_ini_text(const std::string& ini, const std::vector<std::string>& ov
 }
 
 namespace {
+constexpr double kPi = 3.14159265358979323846;
 [[noreturn]] void bad(const std::string& option, const std::string& range, const std::string& got) {
   throw std::invalid_argument(option + " must be " + range + " (got " + got + ")");
 }
@@ -224,6 +233,17 @@ bool multiple_of(double x, double d) {
   return std::abs(q - std::round(q)) < 1e-9 * std::max(1.0, q) && std::round(q) >= 1;
 }
 }  // namespace
+
+double mobile_volume(const Config& c) {
+  return kPi / 6.0 * std::pow(c.d, 3) *
+         (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
+}
+
+double wall_volume_inside(const Config& c) {
+  // Two square lattices of spacing d of spheres of diameter d; half of each lies between the
+  // wall centre planes: 2 (X0 Y0 / d^2) (1/2) (pi/6) d^3 = X0 Y0 (pi/6) d.
+  return c.box_x * c.box_y * kPi / 6.0 * c.d;
+}
 
 void validate(Config& c) {
   require(c.d > 0, "scene.d", "> 0 m", c.d);
@@ -271,14 +291,18 @@ void validate(Config& c) {
   if (c.threads < 1) bad("run.threads", ">= 1", std::to_string(c.threads));
   if (c.start_format != "lammps" && c.start_format != "extxyz") bad("start.format", "lammps or extxyz", "'" + c.start_format + "'");
   if (c.start_units != "si" && c.start_units != "cgs") bad("start.units", "si or cgs", "'" + c.start_units + "'");
+  if (c.phi_convention != "paper" && c.phi_convention != "mobile")
+    bad("scene.phi_convention", "paper or mobile", "'" + c.phi_convention + "'");
   if (c.start_file.empty()) {
-    const double pi = 3.14159265358979323846;
-    const double vol = pi / 6.0 * std::pow(c.d, 3) *
-                       (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
-    c.z0 = vol / (c.box_x * c.box_y * c.phi);
+    const double area = c.box_x * c.box_y;
+    const double v_mobile = mobile_volume(c);
+    const double v_wall = wall_volume_inside(c);
+    c.z0 = c.phi_convention == "paper" ? (v_mobile + v_wall) / (area * c.phi) : v_mobile / (area * c.phi);
     const double z_min = 2.0 * c.d;  // room for at least one large sphere between the wall planes
     if (c.z0 < z_min)
       bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
+    c.phi_mobile = v_mobile / (area * c.z0);
+    c.phi_paper = (v_mobile + v_wall) / (area * c.z0);
     c.shear_rate = c.wall_speed / c.z0;
   }
   if ((c.contact.model == "sh" || c.compress_model == "sh") && c.start_file.empty()) {
@@ -300,7 +324,9 @@ std::vector<formats::Parameter> parameter_list(const Config& c_in) {
   out.push_back({"derived", "z0", exact(c.z0), "m"});
   out.push_back({"derived", "shear_rate", exact(c.shear_rate), "1/s"});
   out.push_back({"derived", "v_c", exact(c.contact.v_c), "m/s"});
-  out.push_back({"derived", "phi", exact(c.phi), "1"});
+  out.push_back({"derived", "phi", exact(c.phi_paper), "1"});
+  out.push_back({"derived", "phi_mobile", exact(c.phi_mobile), "1"});
+  out.push_back({"derived", "z0_over_d", exact(c.z0 / c.d), "1"});
   return out;
 }
 

@@ -17,7 +17,8 @@ namespace sim {
 
 struct Config {
   // [scene]
-  double phi = 0.671;          // packing fraction of the mobile spheres in X0 Y0 Z0
+  double phi = 0.671;          // packing fraction in the convention below
+  std::string phi_convention = "paper";  // paper: wall spheres' halves count; mobile: mobile spheres only
   std::int64_t n_small = 576;  // N_A, diameter 0.9 d
   std::int64_t n_large = 1091; // N_B, diameter 1.1 d
   double d = 0.01;             // m, wall-sphere diameter and length unit l
@@ -64,6 +65,8 @@ struct Config {
 
   // Derived (filled by validate()).
   double z0 = 0;         // m
+  double phi_paper = 0;  // (V_mobile + V_wall inside the centre planes) / (X0 Y0 Z0)
+  double phi_mobile = 0; // V_mobile / (X0 Y0 Z0)
   double shear_rate = 0; // 1/s
 };
 
@@ -72,6 +75,7 @@ struct Cli {
   std::string resolved_ini;   // every option with its value, for the record and checkpoint
   std::string resume;         // checkpoint to resume from, "" for a new run
   bool help = false;
+  bool dry_run = false;       // --dry-run: validate, print resolved and derived values, exit
   std::string help_text;
 };
 
@@ -81,6 +85,10 @@ Cli parse_command_line(int argc, const char* const* argv);
 Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved);
 // Checks ranges and derives z0 and shear_rate. Throws std::invalid_argument.
 void validate(Config& c);
+// Volume of the generated mobile spheres, and the part of the two generated wall lattices
+// between the wall centre planes (half of every wall sphere), m^3.
+double mobile_volume(const Config& c);
+double wall_volume_inside(const Config& c);
 // Parameters with units for the record header.
 std::vector<formats::Parameter> parameter_list(const Config& c);
 

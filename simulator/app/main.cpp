@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
       std::printf("%s\n", cli.help_text.c_str());
       return 0;
     }
+    if (cli.dry_run) {
+      std::printf("%s", sim::dry_run_text(cli).c_str());
+      return 0;
+    }
     const sim::RunSummary s = sim::run_simulation(cli);
     const double per_strain = s.shear_strain > 0 ? s.shear_seconds / s.shear_strain : 0.0;
     std::fprintf(stderr,
@@ -35,6 +39,13 @@ int main(int argc, char** argv) {
                  static_cast<long long>(s.neighbour_builds), s.energy_residual, s.integration_residual,
                  s.tangential_other, s.config.output.c_str(),
                  s.config.checkpoint.c_str());
+    if (s.shear_samples > 0) {
+      // The quasi-static check (Tsai et al.: I << 1e-2); the same bound and 1 % as quakes' defaults.
+      const double frac = s.shear_samples_fast / s.shear_samples;
+      std::fprintf(stderr, "shearsim: quasi-static check: %.2f %% of %.0f shear samples have inertia number I > %g%s\n",
+                   100 * frac, s.shear_samples, sim::kQuasiStaticInertia,
+                   frac > 0.01 ? " -- OUTSIDE the quasi-static limit: lower protocol.wall_speed" : " (quasi-static)");
+    }
     return 0;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "shearsim: %s\n", e.what());

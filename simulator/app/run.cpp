@@ -9,6 +9,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/protocol/scene.h"
+#include "simulator/text.h"
 
 namespace sim {
 
@@ -40,9 +41,58 @@ formats::RecordHeader make_header(const Config& c, const std::string& ini, const
 }  // namespace
 
 Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini) {
-  Config c = parse_ini_text(config_text, overrides, ini);
+  // Checkpoints written before scene.phi_convention existed meant the mobile-only phi: read them so.
+  std::string text = config_text;
+  if (text.find("phi_convention") == std::string::npos) {
+    const auto at = text.find("[scene]\n");
+    if (at != std::string::npos) text.insert(at + 8, "phi_convention = mobile\n");
+  }
+  Config c = parse_ini_text(text, overrides, ini);
   if (!c.start_file.empty()) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
   return c;
+}
+
+std::string dry_run_text(const Cli& cli) {
+  Config c = cli.config;
+  const bool generated = c.start_file.empty();
+  Rng rng(c.seed);
+  Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
+  // The margin is proportional to dt: probe at a dt far inside the limit, then scale.
+  const double probe = 1e-12;
+  auto e = make_engine(s.p, s.box, s.walls, probe, c.skin, c.max_overlap_ratio, c.contact);
+  const double dt_limit = probe / e->stability_margin(e->bound_sqrt_dr());
+  std::ostringstream o;
+  o << "# shearsim --dry-run: resolved options\n" << cli.resolved_ini << "\n# derived\n[derived]\n";
+  auto line = [&](const char* key, double v, const char* unit) {
+    o << key << " = " << exact(v) << (unit[0] ? std::string("  # ") + unit : std::string()) << "\n";
+  };
+  line("z0", c.z0, "m");
+  line("z0_over_d", c.z0 / c.d, "d");
+  line("phi", c.phi_paper, "paper convention: mobile spheres plus half of every wall sphere");
+  line("phi_mobile", c.phi_mobile, "mobile spheres only");
+  o << "n_mobile = " << s.p.n_mobile << "\nn_wall = " << s.p.size() - s.p.n_mobile << "\n";
+  line("shear_rate", c.shear_rate, "1/s");
+  if (c.contact.model == "sh") line("v_c", c.contact.v_c, "m/s");
+  line("dt_limit", dt_limit, "s, single contact at the overlap bound limits.max_overlap_ratio");
+  line("dt_margin", std::max(c.dt, c.dt_prepare) / dt_limit, "max(dt, dt_prepare) / dt_limit, must be < 1");
+  double sim_time = 0;
+  for (const Segment& g : plan_segments(c, generated)) {
+    std::string key = "steps_" + g.name;
+    for (char& ch : key)
+      if (ch == ' ' || ch == '/') ch = '_';
+    std::int64_t n = g.n_steps;
+    std::string note;
+    if (g.end == Segment::End::kReachZ) {
+      const double z_from = g.top_vz < 0 ? (g.name == "compress" ? s.walls.top_z : c.z0 * (1 + c.decorrelate_dilation))
+                                         : c.z0;
+      n = static_cast<std::int64_t>(std::ceil(std::abs(g.target_z - z_from) / (std::abs(g.top_vz) * g.dt)));
+      note = "  # estimate: wall travel / (speed dt)";
+    }
+    sim_time += static_cast<double>(n) * g.dt;
+    o << key << " = " << n << note << "\n";
+  }
+  line("simulated_time", sim_time, "s");
+  return o.str();
 }
 
 RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
@@ -95,9 +145,12 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     }
     rec->after_step(*engine, rs.audit, kStageCompress, 0.0, 0.0, &sink);
     if (c.progress_seconds > 0)
-      std::fprintf(stderr, "[generate] %zu mobile spheres, %zu wall spheres, Z0 = %.6g m (%.3f d), phi = %.4f, gdot = %.4g 1/s%s\n",
-                   engine->p.n_mobile, engine->p.size() - engine->p.n_mobile, c.z0, c.z0 / c.d, c.phi, c.shear_rate,
-                   c.contact.model == "sh" ? (", Vc = " + std::to_string(c.contact.v_c) + " m/s").c_str() : "");
+      std::fprintf(stderr,
+                   "[generate] %zu mobile spheres, %zu wall spheres, Z0 = %.6g m (%.4f d), phi = %.4f (paper: wall "
+                   "spheres' halves count), phi_mobile = %.4f, gdot = %.4g 1/s%s\n",
+                   engine->p.n_mobile, engine->p.size() - engine->p.n_mobile, c.z0, c.z0 / c.d, c.phi_paper,
+                   c.phi_mobile, c.shear_rate,
+                   c.contact.model == "sh" ? (", Vc = " + num(c.contact.v_c, 4) + " m/s").c_str() : "");
   }
   const std::vector<Segment> segments = plan_segments(c, generated);
   RunIo io;
@@ -120,6 +173,8 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   summary.shear_seconds = rs.shear_seconds;
   summary.shear_strain = rs.shear_strain;
   summary.config = c;
+  summary.shear_samples = rs.audit.shear_samples;
+  summary.shear_samples_fast = rs.audit.shear_samples_fast;
   // Energy residual of the final state.
   {
     StepTally t;

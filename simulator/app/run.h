@@ -18,6 +18,8 @@ struct RunSummary {
   double integration_residual = 0;  // closed balance (integration error alone)
   double tangential_other = 0;      // J, see formats::kObservables
   std::int64_t neighbour_builds = 0;
+  double shear_samples = 0;       // shear-stage samples of the whole run (resumes included)
+  double shear_samples_fast = 0;  // of which with I > kQuasiStaticInertia (or P <= 0)
   Config config;
 };
 
@@ -30,6 +32,11 @@ struct RunHooks {
 // The configuration a checkpoint was written with, plus overrides ("section.key=value"); for
 // runs started from a file, Z0, phi and Vc are derived from that file again.
 Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini);
+
+// --dry-run: the resolved options and the derived quantities as "key = value" lines (Z0, both
+// phi conventions, shear rate, Vc, the single-contact dt limit at the overlap bound, the steps
+// of each stage); builds the start state to know them but runs nothing. Throws as a run would.
+std::string dry_run_text(const Cli& cli);
 
 // Runs (or resumes) the run described by cli.
 RunSummary run_simulation(const Cli& cli, const RunHooks& hooks = {});

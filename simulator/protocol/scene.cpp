@@ -53,7 +53,7 @@ void finish_particles(Particles& p) {
 Scene generate_scene(const Config& c, Rng& rng) {
   Scene s;
   s.box = {c.box_x, c.box_y};
-  const double z_init = c.z0 * c.phi / c.phi_init;
+  const double z_init = c.z0 * c.phi_mobile / c.phi_init;
   Particles& p = s.p;
   const std::size_t n = static_cast<std::size_t>(c.n_small + c.n_large);
   p.n_mobile = n;
@@ -211,7 +211,11 @@ Scene scene_from_file(Config& c) {
   finish_particles(p);
   s.walls.top_z = z_top - z_bottom;
   c.z0 = s.walls.top_z;
-  c.phi = volume / (c.box_x * c.box_y * c.z0);
+  double wall_inside = 0;  // half of every wall sphere lies between the centre planes
+  for (std::size_t k = p.n_mobile; k < p.size(); ++k) wall_inside += 2.0 / 3.0 * kPi * std::pow(p.radius[k], 3);
+  c.phi_mobile = volume / (c.box_x * c.box_y * c.z0);
+  c.phi_paper = (volume + wall_inside) / (c.box_x * c.box_y * c.z0);
+  c.phi = c.phi_convention == "paper" ? c.phi_paper : c.phi_mobile;
   c.shear_rate = c.wall_speed / c.z0;
   if (c.contact.model == "sh") {
     if (c.slipperiness > 0) c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);

@@ -2,7 +2,7 @@
 //
 // generate_scene: N_A spheres of diameter 0.9 d and N_B of 1.1 d, all of mass m, placed at
 // random without overlap (random sequential addition) between the walls of an oversized box of
-// height Z_init = Z0 phi / phi_init; walls are square lattices of spacing d of spheres of
+// height Z_init = Z0 phi_mobile / phi_init; walls are square lattices of spacing d of spheres of
 // diameter d at z = 0 and z = Z_init (SPEC sections 2-3).
 // scene_from_file: a LAMMPS data file (atom_style sphere) or extended XYZ, wall spheres told
 // apart by their atom types; the bottom wall is moved to z = 0 and Z0, phi, the shear rate

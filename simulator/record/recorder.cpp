@@ -12,11 +12,14 @@ namespace sim {
 std::vector<double> Audit::pack() const {
   return {work_walls,  diss_damping, diss_friction,   e_ref,
           prev_power,  max_sqrt_dr,  max_overlap,     n_clamped,
-          segment_strain0, e_ref_set ? 1.0 : 0.0, absorbed_tangential, e_t_ref};
+          segment_strain0, e_ref_set ? 1.0 : 0.0, absorbed_tangential, e_t_ref,
+          shear_samples, shear_samples_fast};
 }
 
 void Audit::unpack(const std::vector<double>& a) {
-  if (a.size() != 12) throw std::runtime_error("checkpoint accumulators: expected 12 values, found " + std::to_string(a.size()));
+  // 12 values: checkpoints written before the shear-sample counters existed (they restart at 0).
+  if (a.size() != 14 && a.size() != 12)
+    throw std::runtime_error("checkpoint accumulators: expected 14 (or 12) values, found " + std::to_string(a.size()));
   work_walls = a[0];
   diss_damping = a[1];
   diss_friction = a[2];
@@ -29,6 +32,8 @@ void Audit::unpack(const std::vector<double>& a) {
   e_ref_set = a[9] != 0.0;
   absorbed_tangential = a[10];
   e_t_ref = a[11];
+  shear_samples = a.size() > 12 ? a[12] : 0.0;
+  shear_samples_fast = a.size() > 13 ? a[13] : 0.0;
 }
 
 AuditBalance balance(const Audit& a, const Energies& en) {
@@ -139,6 +144,11 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     }
     double row[formats::kObsCount];
     sample_row(e, a, strain, shear_rate, m_config.d, row);
+    constexpr std::int32_t kShear = 3;  // protocol.h kStageShear
+    if (stage == kShear) {
+      a.shear_samples += 1;
+      if (!(row[formats::kInertiaNumber] <= kQuasiStaticInertia)) a.shear_samples_fast += 1;
+    }
     if (m_writer) m_writer->append_sample(step, e.time, row, stage);
     if (m_on_sample) m_on_sample(e, row);
     a.max_sqrt_dr = a.max_overlap = a.n_clamped = 0;

@@ -40,10 +40,15 @@ struct Audit {
   double segment_strain0 = 0;
   bool e_ref_set = false;
   double e_t_ref = 0;        // tangential spring energy when the record started
+  double shear_samples = 0;      // samples taken in the shear stage
+  double shear_samples_fast = 0; // of which with inertia number I > kQuasiStaticInertia (or P <= 0)
 
   std::vector<double> pack() const;
   void unpack(const std::vector<double>& a);
 };
+
+// The quasi-static bound on the inertia number (Tsai et al., Appendix A: I << 1e-2).
+inline constexpr double kQuasiStaticInertia = 1e-2;
 
 struct Energies {
   double e_n = 0, e_t = 0, e_k = 0;
