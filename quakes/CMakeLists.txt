@@ -10,6 +10,7 @@ add_library(quakes_core STATIC
   analysis/increments.cpp
   analysis/detect.cpp
   analysis/regime.cpp
+  analysis/steady.cpp
   analysis/spectrum.cpp
   analysis/stats.cpp
   io/run.cpp

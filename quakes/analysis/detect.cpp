@@ -14,6 +14,12 @@ void DetectParams::validate() const {
     throw InputError("detect.merge_gap must be >= 0 (got " + exact_text(merge_gap) + ")");
   if (!(std::isfinite(min_jump) && min_jump >= 0))
     throw InputError("detect.min_jump must be >= 0 (got " + exact_text(min_jump) + ")");
+  if (!(std::isfinite(pair_tolerance) && pair_tolerance >= 0))
+    throw InputError("detect.pair_tolerance must be >= 0 (got " + exact_text(pair_tolerance) + ")");
+  if (!(pair_min_share > 0 && pair_min_share <= 1))
+    throw InputError("detect.pair_min_share must be in (0, 1] (got " + exact_text(pair_min_share) + ")");
+  if (pair_window_cap < 1)
+    throw InputError("detect.pair_window_cap must be >= 1 (got " + std::to_string(pair_window_cap) + ")");
 }
 
 std::vector<ParamEntry> DetectParams::entries() const {
@@ -21,12 +27,15 @@ std::vector<ParamEntry> DetectParams::entries() const {
       {"detect", "threshold", exact_text(threshold), "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)"},
       {"detect", "merge_gap", exact_text(merge_gap), "1", "strain gap below which same-sign jumps are one event"},
       {"detect", "min_jump", exact_text(min_jump), "1", "absolute floor of the threshold on |dn_C - median|"},
+      {"detect", "pair_tolerance", exact_text(pair_tolerance), "1",
+       "t-/t+: shortest pair within this many noise scales of the largest rise"},
+      {"detect", "pair_min_share", exact_text(pair_min_share), "1", "t-/t+: and rising at least this share of it"},
+      {"detect", "pair_window_cap", std::to_string(pair_window_cap), "1",
+       "longest window (samples) searched for the shortest pair"},
   };
 }
 
 namespace {
-
-constexpr double kPairTolerance = 3.0;
 
 struct Run {
   std::size_t a, b;  // first and last flagged increment
@@ -108,12 +117,12 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
       }
     }
     // The widest-rising pair reaches out to noise extremes at the window's edges (each a
-    // couple of noise scales off); the shortest pair that rises to within kPairTolerance
+    // couple of noise scales off); the shortest pair that rises to within pair_tolerance
     // noise scales of it brackets the jump itself. (Skipped for windows so long that the
     // O(window x duration) search would be slow.)
-    if (r.sigma > 0 && hi - lo <= 5000) {
-      // ... but never less than half of it, so that a jump near the threshold keeps its size.
-      const double target = std::max(best - kPairTolerance * r.sigma, 0.5 * best);
+    if (r.sigma > 0 && hi - lo <= static_cast<std::size_t>(p.pair_window_cap)) {
+      // ... but never less than a share of it, so that a jump near the threshold keeps its size.
+      const double target = std::max(best - p.pair_tolerance * r.sigma, p.pair_min_share * best);
       bool found = false;
       for (std::size_t d = 1; d <= best_q - best_p && !found; ++d)
         for (std::size_t q0 = lo; q0 + d <= hi; ++q0)
@@ -144,6 +153,74 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
   }
   std::stable_sort(r.events.begin(), r.events.end(),
                    [](const Event& x, const Event& y) { return x.index_minus < y.index_minus; });
+  return r;
+}
+
+ReleaseResult detect_releases(std::span<const double> strain, std::span<const double> n_C,
+                              std::span<const double> rho_EE, const IncrementParams& inc, const DetectParams& p,
+                              const DetectResult& det, double type_sigma) {
+  inc.validate();
+  p.validate();
+  if (!(std::isfinite(type_sigma) && type_sigma >= 0))
+    throw InputError("regime.release_type_sigma must be >= 0 (got " + exact_text(type_sigma) + ")");
+  require_length(n_C, strain.size(), "n_C");
+  require_length(rho_EE, strain.size(), "rho_EE");
+  ReleaseResult r;
+  const std::size_t n = strain.size(), L = det.lag;
+  if (L == 0 || n <= L) return r;
+  const double mean_rho = mean(rho_EE);
+  if (!(mean_rho > 0)) return r;
+  const std::size_t m = n - L;
+  const std::size_t gap = std::max<std::size_t>(det.merge_gap_samples, 1);
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!((rho_EE[i + L] - rho_EE[i]) / mean_rho < inc.drop_level)) continue;
+    if (!runs.empty() && (i - runs.back().b - 1 < gap || i - runs.back().a < L)) runs.back().b = i;
+    else runs.push_back({i, i, -1});
+  }
+  for (const Run& run : runs) {
+    std::size_t lo, hi;
+    if (run.b - run.a < L) {
+      lo = run.b;
+      hi = run.a + L;
+    } else {
+      lo = run.a;
+      hi = run.b + L;
+    }
+    // Largest drop rho(p) - rho(q), p < q: for each q the highest rho before it (the latest
+    // among equals, for the shortest bracket).
+    std::size_t best_p = lo, best_q = lo + 1, cur_p = lo;
+    double best = -INFINITY;
+    for (std::size_t q = lo + 1; q <= hi; ++q) {
+      if (rho_EE[q - 1] >= rho_EE[cur_p]) cur_p = q - 1;
+      const double drop = rho_EE[cur_p] - rho_EE[q];
+      if (drop > best) {
+        best = drop;
+        best_p = cur_p;
+        best_q = q;
+      }
+    }
+    Release e;
+    e.index_minus = best_p;
+    e.index_plus = best_q;
+    e.strain_minus = strain[best_p];
+    e.strain_plus = strain[best_q];
+    e.drho_EE = rho_EE[best_q] - rho_EE[best_p];
+    e.dn_C = n_C[best_q] - n_C[best_p];
+    e.dn_C_net = e.dn_C - det.median_dn * static_cast<double>(best_q - best_p) / static_cast<double>(L);
+    const double level = type_sigma * det.sigma;
+    e.type = e.dn_C_net > level ? 1 : e.dn_C_net < -level ? 2 : 0;
+    if (det.sigma == 0 && e.dn_C_net == 0) e.type = 0;
+    for (const Event& ev : det.events)
+      if (ev.index_minus <= best_q && best_p <= ev.index_plus) e.overlaps_event = true;
+    (e.type == 1 ? r.n_type1 : e.type == 2 ? r.n_type2 : r.n_untyped) += 1;
+    if (!e.overlaps_event) {
+      ++r.n_without_event;
+      if (e.type == 1) ++r.n_type1_without_event;
+      if (e.type == 2) ++r.n_type2_without_event;
+    }
+    r.releases.push_back(e);
+  }
   return r;
 }
 

@@ -21,7 +21,7 @@
 // [b, a + L]; otherwise (a change slower than dt_q) in the union [a, b + L]. Inside that
 // window, with s the run's sign, R = max over p < q of s (n_C(q) - n_C(p)); t- and t+ are the
 // shortest pair p < q (the earliest among equally short) with
-// s (n_C(q) - n_C(p)) >= max(R - 3 sigma, R / 2): the largest rise reaches out to noise
+// s (n_C(q) - n_C(p)) >= max(R - pair_tolerance sigma, pair_min_share R): the largest rise reaches out to noise
 // extremes at the window's edges, the shortest one within three noise scales of it (and at
 // least half of it) brackets the jump. For a clean step, t- = j-1 and t+ = j.
 //
@@ -31,6 +31,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +45,12 @@ struct DetectParams {
   double threshold = 5.0;    // in units of the noise scale sigma
   double merge_gap = 0.003;  // strain; default dt_q / 2
   double min_jump = 0.0;     // absolute floor of |dn_C - median| (n_C units); 0 = none
+  // The t-/t+ bracket (see above): within pair_tolerance noise scales of the largest rise, and
+  // at least pair_min_share of it; windows longer than pair_window_cap samples keep the
+  // largest-rise pair (the shortest-pair search is O(window x duration)).
+  double pair_tolerance = 3.0;
+  double pair_min_share = 0.5;
+  std::int64_t pair_window_cap = 5000;
 
   void validate() const;  // throws InputError
   std::vector<ParamEntry> entries() const;
@@ -70,6 +77,36 @@ struct DetectResult {
   std::vector<Event> events;    // ordered by index_minus
   std::size_t n_type1 = 0, n_type2 = 0;
 };
+
+// Energy releases: the other half of a quake's definition, found from rho_EE instead of n_C.
+// Increment i is flagged when x(i) = drho_EE(i) / mean(rho_EE) < increments.drop_level (the
+// level of frac_below, increments.h); flagged runs are merged and windowed as the n_C runs
+// above (merge_gap, L). In each window t- < t+ bracket the largest drop of rho_EE, and the
+// release is typed by the change of n_C across it, net of the steady drift (median dn_C
+// scaled to the bracket's length): Type-I when it exceeds +type_sigma noise scales of dn_C,
+// Type-II below -type_sigma, untyped (0) between. This finds quakes whose n_C jump is too
+// small for the n_C threshold but whose energy drop is steep (Tsai et al.'s mixed state).
+struct Release {
+  std::size_t index_minus = 0, index_plus = 0;
+  double strain_minus = 0, strain_plus = 0;
+  double drho_EE = 0;   // rho_EE(t+) - rho_EE(t-) < 0
+  double dn_C = 0;      // n_C(t+) - n_C(t-)
+  double dn_C_net = 0;  // dn_C minus the median drift over the bracket
+  int type = 0;         // 1, 2, or 0 (|dn_C_net| <= type_sigma sigma)
+  bool overlaps_event = false;  // its bracket overlaps an n_C-jump event's
+};
+
+struct ReleaseResult {
+  std::vector<Release> releases;
+  std::size_t n_type1 = 0, n_type2 = 0, n_untyped = 0;
+  std::size_t n_without_event = 0;  // releases that overlap no n_C-jump event
+  std::size_t n_type1_without_event = 0, n_type2_without_event = 0;
+};
+
+// det: the n_C detection of the same series (its lag, median, sigma and events are used).
+ReleaseResult detect_releases(std::span<const double> strain, std::span<const double> n_C,
+                              std::span<const double> rho_EE, const IncrementParams& inc, const DetectParams& p,
+                              const DetectResult& det, double type_sigma);
 
 // Throws InputError for bad parameters, DataError for bad series (as compute_increments).
 DetectResult detect_events(std::span<const double> time, std::span<const double> strain,

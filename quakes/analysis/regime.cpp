@@ -26,6 +26,8 @@ void RegimeParams::validate() const {
     throw InputError("regime.type_fraction must be in (0.5, 1] (got " + exact_text(type_fraction) + ")");
   if (!(std::isfinite(mu_split) && mu_split > 0))
     throw InputError("regime.mu_split must be > 0 (got " + exact_text(mu_split) + ")");
+  if (!(std::isfinite(release_type_sigma) && release_type_sigma >= 0))
+    throw InputError("regime.release_type_sigma must be >= 0 (got " + exact_text(release_type_sigma) + ")");
 }
 
 std::vector<ParamEntry> RegimeParams::entries() const {
@@ -35,20 +37,25 @@ std::vector<ParamEntry> RegimeParams::entries() const {
       {"regime", "min_events", std::to_string(min_events), "1", "fewest events for a quaking run"},
       {"regime", "type_fraction", exact_text(type_fraction), "1", "share of one type for a pure Type-I/II label"},
       {"regime", "mu_split", exact_text(mu_split), "1", "mean friction coefficient between full friction and free slipping"},
+      {"regime", "release_type_sigma", exact_text(release_type_sigma), "1",
+       "net n_C change, in noise scales of dn_C, that types an energy release without an n_C-jump event"},
   };
 }
 
 RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p) {
   p.validate();
   RegimeResult r;
-  const std::size_t n_events = in.n_type1 + in.n_type2;
-  r.type1_fraction = n_events > 0 ? static_cast<double>(in.n_type1) / static_cast<double>(n_events) : std::nan("");
+  const std::size_t n1 = in.n_type1 + in.n_release1, n2 = in.n_type2 + in.n_release2;
+  const std::size_t n_events = n1 + n2;
+  r.type1_fraction = n_events > 0 ? static_cast<double>(n1) / static_cast<double>(n_events) : std::nan("");
   r.cdf_contains_half = in.cdf_ci_low <= 0.5 && 0.5 <= in.cdf_ci_high;
   r.quaking = in.frac_below >= p.quake_fraction && n_events >= static_cast<std::size_t>(p.min_events);
   const std::string cdf = "CDF at 0 in [" + exact_text(in.cdf_ci_low) + ", " + exact_text(in.cdf_ci_high) + "]";
   const std::string fb = "frac_below = " + exact_text(in.frac_below) + " (quake_fraction " +
-                         exact_text(p.quake_fraction) + "), " + std::to_string(n_events) + " events (min_events " +
-                         std::to_string(p.min_events) + ")";
+                         exact_text(p.quake_fraction) + "), " + std::to_string(n_events) + " quakes (" +
+                         std::to_string(in.n_type1) + " + " + std::to_string(in.n_type2) + " n_C jumps, " +
+                         std::to_string(in.n_release1) + " + " + std::to_string(in.n_release2) +
+                         " typed releases without one; min_events " + std::to_string(p.min_events) + ")";
   if (r.cdf_contains_half) {
     r.regime = Regime::kFullyUnjammed;
     r.reason = cdf + " contains 0.5";

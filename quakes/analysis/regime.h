@@ -6,9 +6,12 @@
 //     F(0), increments.h) contains 0.5: no bias between release and accumulation of elastic
 //     energy (Tsai et al., Fig. 7c: every packed state has F(0) < 0.5).
 //  2. quaking: frac_below = P(drho_EE/mean < -0.1) >= quake_fraction and at least
-//     min_events detected events. Tsai et al. (section IV) read a few per cent for quaking
+//     min_events quakes. Tsai et al. (section IV) read a few per cent for quaking
 //     states and well under 0.1 % for the others; the default 0.5 % sits between the two on
-//     a log scale. Then, with f1 = n_type1 / (n_type1 + n_type2):
+//     a log scale. The quakes are the n_C-jump events (detect.h) and the energy releases
+//     that overlap none of them and whose n_C change is typed (detect_releases, with
+//     release_type_sigma noise scales): a steep energy drop with a small n_C change of a
+//     clear sign is a quake too. Then, with f1 = (type-I quakes) / (typed quakes):
 //     f1 >= type_fraction: Type-I quaking; f1 <= 1 - type_fraction: Type-II quaking;
 //     otherwise mixed (both types alternate).
 //  3. not quaking: full friction when the time-averaged mean friction coefficient over
@@ -37,6 +40,7 @@ struct RegimeParams {
   int min_events = 2;             // and at least this many events
   double type_fraction = 0.8;     // share of one type for a pure Type-I / Type-II label
   double mu_split = 0.5;          // mean mu between full friction and free slipping
+  double release_type_sigma = 2.0; // n_C change (noise scales) that types an energy release
 
   void validate() const;  // throws InputError
   std::vector<ParamEntry> entries() const;
@@ -45,7 +49,8 @@ struct RegimeParams {
 struct RegimeInput {
   double frac_below = 0;                   // P(drho/mean < drop_level)
   double cdf_ci_low = 0, cdf_ci_high = 0;  // interval of the CDF at 0
-  std::size_t n_type1 = 0, n_type2 = 0;
+  std::size_t n_type1 = 0, n_type2 = 0;    // n_C-jump events
+  std::size_t n_release1 = 0, n_release2 = 0;  // typed releases that overlap no n_C-jump event
   double mean_mu = 0;                      // time average of the mean friction coefficient
 };
 

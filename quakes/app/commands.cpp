@@ -34,6 +34,9 @@ struct Analysis {
   double mean_mu = 0;
   double max_inertia = 0;        // largest finite inertia number
   std::size_t n_inertia_inf = 0; // samples with P <= 0
+  SteadyResult steady;
+  QuasiStatic qs;
+  ReleaseResult rel;
 };
 
 Analysis analyse(const std::string& path, const Options& o, bool with_events) {
@@ -42,8 +45,13 @@ Analysis analyse(const std::string& path, const Options& o, bool with_events) {
   a.id.sha256 = sha256_file(path, &a.id.bytes);
   const Run& r = a.run;
   a.inc = compute_increments(r.strain, r.n_C, r.rho_EE, o.inc);
-  if (with_events) a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
+  if (with_events) {
+    a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
+    a.rel = detect_releases(r.strain, r.n_C, r.rho_EE, o.inc, o.det, a.det, o.reg.release_type_sigma);
+  }
   a.mean_mu = mean(r.mean_mu);
+  a.steady = steady_state(r.strain, r.n_C, r.rho_EE, r.shear_stress, o.steady);
+  a.qs = quasi_static(r.inertia_number, o.steady);
   for (double v : r.inertia_number) {
     if (std::isfinite(v)) a.max_inertia = std::max(a.max_inertia, v);
     else ++a.n_inertia_inf;
@@ -72,6 +80,60 @@ std::vector<ParamEntry> derived_entries(const Analysis& a, bool with_events) {
     d.push_back({"derived", "n_flagged", std::to_string(t.n_flagged), "1", "increments above the threshold"});
   }
   return d;
+}
+
+// The steady-state and quasi-static findings, as stored numbers (summary, regime, catalog).
+std::vector<ParamEntry> steady_entries(const Analysis& a) {
+  const SteadyResult& t = a.steady;
+  const QuasiStatic& q = a.qs;
+  auto b = [](bool v) { return std::string(v ? "true" : "false"); };
+  return {
+      {"derived", "steady_state", b(t.steady), "", "n_C and rho_EE stopped drifting (steady.*)"},
+      {"derived", "steady_strain", exact_text(t.steady_strain), "1", "strain from which the windows agree (NaN: not steady)"},
+      {"derived", "steady_reason", t.reason, "", "the windows that decided"},
+      {"derived", "final_window_from", exact_text(t.final_nC.strain_from), "1", "start strain of the averaging window"},
+      {"derived", "final_window_short", b(t.final_window_short), "", "series shorter than steady.window: all of it averaged"},
+      {"derived", "final_mean_nC", exact_text(t.final_nC.mean), "1", "mean n_C over the final window"},
+      {"derived", "final_se_nC", exact_text(t.final_nC.se), "1", "its batch-means standard error"},
+      {"derived", "final_mean_rhoEE", exact_text(t.final_rhoEE.mean), "Pa", "mean rho_EE over the final window"},
+      {"derived", "final_se_rhoEE", exact_text(t.final_rhoEE.se), "Pa", "its batch-means standard error"},
+      {"derived", "final_mean_shear_stress", exact_text(t.final_shear_stress.mean), "Pa", "mean wall shear stress, final window"},
+      {"derived", "final_se_shear_stress", exact_text(t.final_shear_stress.se), "Pa", "its batch-means standard error"},
+      {"derived", "inertia_frac_above", exact_text(q.frac_above), "1", "fraction of shear samples with I > steady.inertia_limit"},
+      {"derived", "inertia_median", exact_text(q.median), "1", "median inertia number of the shear samples"},
+      {"derived", "quasi_static", b(q.quasi_static), "", "inertia_frac_above <= steady.inertia_fraction"},
+  };
+}
+
+void json_steady(JsonWriter& j, const Analysis& a) {
+  const SteadyResult& t = a.steady;
+  j.key("steady").begin_object();
+  j.field("steady", t.steady).field("steady_strain", t.steady_strain).field("reason", t.reason);
+  j.field("final_window_from", t.final_nC.strain_from).field("final_window_to", t.final_nC.strain_to);
+  j.field("final_window_short", t.final_window_short);
+  j.field("mean_nC", t.final_nC.mean).field("se_nC", t.final_nC.se);
+  j.field("mean_rhoEE", t.final_rhoEE.mean).field("se_rhoEE", t.final_rhoEE.se);
+  j.field("mean_shear_stress", t.final_shear_stress.mean).field("se_shear_stress", t.final_shear_stress.se);
+  j.key("windows").begin_array();
+  for (std::size_t k = 0; k < t.blocks_nC.size(); ++k) {
+    j.begin_object().field("strain_from", t.blocks_nC[k].strain_from).field("strain_to", t.blocks_nC[k].strain_to);
+    j.field("mean_nC", t.blocks_nC[k].mean).field("se_nC", t.blocks_nC[k].se);
+    j.field("mean_rhoEE", t.blocks_rhoEE[k].mean).field("se_rhoEE", t.blocks_rhoEE[k].se).end_object();
+  }
+  j.end_array().end_object();
+  const QuasiStatic& q = a.qs;
+  j.key("quasi_static").begin_object();
+  j.field("quasi_static", q.quasi_static).field("frac_above", q.frac_above).field("n_samples", q.n);
+  j.field("n_above", q.n_above).field("n_infinite", q.n_infinite).field("median", q.median).field("max_finite", q.max_finite);
+  j.field("reason", q.reason).end_object();
+}
+
+void json_releases(JsonWriter& j, const Analysis& a) {
+  const ReleaseResult& r = a.rel;
+  j.key("releases").begin_object();
+  j.field("n", r.releases.size()).field("n_type1", r.n_type1).field("n_type2", r.n_type2).field("n_untyped", r.n_untyped);
+  j.field("n_without_event", r.n_without_event).field("n_type1_without_event", r.n_type1_without_event);
+  j.field("n_type2_without_event", r.n_type2_without_event).end_object();
 }
 
 void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from) { to.insert(to.end(), from.begin(), from.end()); }
@@ -140,6 +202,8 @@ RegimeResult regime_of(const Analysis& a, const Options& o) {
   in.cdf_ci_high = a.inc.ci_high;
   in.n_type1 = a.det.n_type1;
   in.n_type2 = a.det.n_type2;
+  in.n_release1 = a.rel.n_type1_without_event;
+  in.n_release2 = a.rel.n_type2_without_event;
   in.mean_mu = a.mean_mu;
   return classify_regime(in, o.reg);
 }
@@ -196,7 +260,8 @@ void cmd_increments(const Options& o) {
 }
 
 formats::Catalog catalog_of(const Analysis& a, const Options& o) {
-  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det);
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.steady);
+  append(ps, steady_entries(a));
   return build_catalog(a.run, a.id, a.det, ps, toolkit_version());
 }
 
@@ -221,16 +286,19 @@ void cmd_catalog(const Options& o) {
 void cmd_regime(const Options& o) {
   const Analysis a = analyse(o.inputs[0], o, true);
   const RegimeResult g = regime_of(a, o);
-  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg);
+  std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg, o.steady);
   JsonWriter j;
   j.begin_object();
   json_input(j, a);
   j.field("regime", regime_name(g.regime)).field("reason", g.reason);
+  j.field("quasi_static", a.qs.quasi_static).field("inertia_frac_above", a.qs.frac_above);
+  j.field("quasi_static_reason", a.qs.reason);
   j.field("cdf_contains_half", g.cdf_contains_half).field("quaking", g.quaking);
   j.field("cdf_drho_ci_low", a.inc.ci_low).field("cdf_drho_ci_high", a.inc.ci_high);
   j.field("frac_drho_below_drop_level", a.inc.frac_below).field("drop_level", o.inc.drop_level);
   j.field("n_events", a.det.events.size()).field("n_type1", a.det.n_type1).field("n_type2", a.det.n_type2);
   j.field("type1_fraction", g.type1_fraction).field("mean_mu", a.mean_mu);
+  json_releases(j, a);
   json_parameters(j, ps);
   j.end_object();
   emit(o, j.str() + "\n");
@@ -379,7 +447,7 @@ void cmd_summary(const Options& o) {
   for (const std::string& path : o.inputs) {
     const Analysis a = analyse(path, o, true);
     const RegimeResult g = regime_of(a, o);
-    std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg);
+    std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.reg, o.steady);
     JsonWriter j;
     j.begin_object();
     json_input(j, a);
@@ -394,18 +462,26 @@ void cmd_summary(const Options& o) {
     j.field("max_inertia_number", a.max_inertia).field("n_inertia_infinite", a.n_inertia_inf);
     j.field("noise_scale_dn_C", a.det.sigma).field("lag", a.inc.lag);
     j.field("strain_first", a.run.strain.front()).field("strain_last", a.run.strain.back());
+    json_steady(j, a);
+    json_releases(j, a);
     json_parameters(j, ps);
     j.end_object();
     if (o.json) {
       text += j.str() + "\n";
     } else {
-      char buf[512];
+      char buf[1024];
+      const SteadyResult& t = a.steady;
       std::snprintf(buf, sizeof buf,
                     "%s: regime %s, %zu events (%zu type I, %zu type II), C = %.4f, CDF(0) = %.4f [%.4f, %.4f], "
-                    "frac(drho/mean < -0.1) = %.4f, mean n_C = %.4f, mean rho_EE = %.6g Pa, max I = %.3g\n",
+                    "frac(drho/mean < -0.1) = %.4f, mean n_C = %.4f, mean rho_EE = %.6g Pa, max I = %.3g\n"
+                    "  final %.3g strain: n_C = %.4f +- %.4f, rho_EE = %.6g +- %.3g Pa; %s\n  %s\n",
                     a.run.name.c_str(), regime_name(g.regime), a.det.events.size(), a.det.n_type1, a.det.n_type2,
                     a.inc.corr, a.inc.cdf_at_zero, a.inc.ci_low, a.inc.ci_high, frac_below(a.inc.x, -0.1),
-                    a.inc.mean_nC, a.inc.mean_rhoEE, a.max_inertia);
+                    a.inc.mean_nC, a.inc.mean_rhoEE, a.max_inertia, t.final_nC.strain_to - t.final_nC.strain_from,
+                    t.final_nC.mean, t.final_nC.se, t.final_rhoEE.mean, t.final_rhoEE.se,
+                    t.steady ? ("steady from strain " + exact_text(t.steady_strain)).c_str()
+                             : ("NOT steady: " + t.reason).c_str(),
+                    a.qs.reason.c_str());
       text += buf;
     }
   }

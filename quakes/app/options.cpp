@@ -57,6 +57,7 @@ Options parse_command_line(int argc, char** argv) {
                      "catalog, summary or export; see quakes --help)");
   const std::string& c = o.command;
   const bool uses_inc = c != "spectrum", uses_det = c != "spectrum" && c != "increments";
+  const bool uses_steady = c == "regime" || c == "summary" || c == "catalog";
   const bool uses_reg = c == "regime" || c == "summary", uses_spec = c == "spectrum", uses_stats = c == "stats";
 
   std::string sweep;
@@ -89,7 +90,13 @@ Options parse_command_line(int argc, char** argv) {
       "detect.merge_gap", po::value(&o.det.merge_gap)->default_value(o.det.merge_gap, exact_text(o.det.merge_gap)),
       "strain gap below which same-sign jumps are one event")(
       "detect.min_jump", po::value(&o.det.min_jump)->default_value(o.det.min_jump, exact_text(o.det.min_jump)),
-      "absolute floor of the threshold on |dn_C - median| (0 = none)");
+      "absolute floor of the threshold on |dn_C - median| (0 = none)")(
+      "detect.pair_tolerance", po::value(&o.det.pair_tolerance)->default_value(o.det.pair_tolerance, exact_text(o.det.pair_tolerance)),
+      "t-/t+: shortest pair within this many noise scales of the largest rise")(
+      "detect.pair_min_share", po::value(&o.det.pair_min_share)->default_value(o.det.pair_min_share, exact_text(o.det.pair_min_share)),
+      "t-/t+: and rising at least this share of it")(
+      "detect.pair_window_cap", po::value(&o.det.pair_window_cap)->default_value(o.det.pair_window_cap),
+      "longest window (samples) searched for the shortest pair");
   po::options_description reg("regime");
   reg.add_options()("regime.quake_fraction", po::value(&o.reg.quake_fraction)->default_value(o.reg.quake_fraction, exact_text(o.reg.quake_fraction)),
                     "frac_below at or above which a run is quaking")(
@@ -98,7 +105,25 @@ Options parse_command_line(int argc, char** argv) {
       "regime.type_fraction", po::value(&o.reg.type_fraction)->default_value(o.reg.type_fraction, exact_text(o.reg.type_fraction)),
       "share of one type for a pure Type-I/II label")(
       "regime.mu_split", po::value(&o.reg.mu_split)->default_value(o.reg.mu_split, exact_text(o.reg.mu_split)),
-      "mean mu between full friction (>=) and free slipping");
+      "mean mu between full friction (>=) and free slipping")(
+      "regime.release_type_sigma",
+      po::value(&o.reg.release_type_sigma)->default_value(o.reg.release_type_sigma, exact_text(o.reg.release_type_sigma)),
+      "net n_C change (noise scales of dn_C) that types an energy release without an n_C jump");
+  po::options_description sty("steady state and quasi-static check");
+  sty.add_options()("steady.block", po::value(&o.steady.block)->default_value(o.steady.block, exact_text(o.steady.block)),
+                    "strain width of the consecutive windows compared for drift")(
+      "steady.batches", po::value(&o.steady.batches)->default_value(o.steady.batches),
+      "batches per window for its batch-means error")(
+      "steady.z", po::value(&o.steady.z)->default_value(o.steady.z, exact_text(o.steady.z)),
+      "largest |trend of the window means| / its standard error for a steady run")(
+      "steady.window", po::value(&o.steady.window)->default_value(o.steady.window, exact_text(o.steady.window)),
+      "strain of the final averaging window")(
+      "steady.inertia_limit",
+      po::value(&o.steady.inertia_limit)->default_value(o.steady.inertia_limit, exact_text(o.steady.inertia_limit)),
+      "quasi-static bound on the inertia number")(
+      "steady.inertia_fraction",
+      po::value(&o.steady.inertia_fraction)->default_value(o.steady.inertia_fraction, exact_text(o.steady.inertia_fraction)),
+      "largest fraction of shear samples above inertia_limit for a quasi-static run");
   po::options_description spec("spectrum");
   spec.add_options()("spectrum.segments", po::value(&o.spec.segments)->default_value(o.spec.segments),
                      "Welch segments")(
@@ -131,6 +156,7 @@ Options parse_command_line(int argc, char** argv) {
   if (uses_inc) all.add(inc);
   if (uses_det) all.add(det);
   if (uses_reg) all.add(reg);
+  if (uses_steady) all.add(sty);
   if (uses_spec) all.add(spec);
   if (uses_stats) all.add(st);
   po::options_description hidden;
@@ -168,6 +194,7 @@ Options parse_command_line(int argc, char** argv) {
   o.inc.validate();
   o.det.validate();
   o.reg.validate();
+  o.steady.validate();
   o.spec.validate();
   o.stats.validate();
   return o;

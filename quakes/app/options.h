@@ -10,6 +10,7 @@
 #include "quakes/analysis/increments.h"
 #include "quakes/analysis/regime.h"
 #include "quakes/analysis/spectrum.h"
+#include "quakes/analysis/steady.h"
 #include "quakes/analysis/stats.h"
 
 namespace quakes {
@@ -28,6 +29,7 @@ struct Options {
   IncrementParams inc;
   DetectParams det;
   RegimeParams reg;
+  SteadyParams steady;
   SpectrumParams spec;
   StatsParams stats;
 };

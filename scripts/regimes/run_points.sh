@@ -12,13 +12,16 @@ out="${OUT:-$root/campaign}"
 mkdir -p "$out"
 # One binary for the whole campaign, even if build/ is rebuilt meanwhile.
 [ -x "$out/shearsim" ] || cp "$root/build/bin/shearsim" "$out/shearsim"
-"$out/shearsim" --help | head -1 >/dev/null
+"$out/shearsim" --help >/dev/null  # the frozen binary runs
 one() {
   # phi sl seed U dt sample_every strain
   local phi=$1 sl=$2 seed=$3 u=$4 dt=$5 every=$6 strain=$7
   local dir="$out/phi${phi}_sl${sl}_s${seed}"
   mkdir -p "$dir"
   [ -f "$dir/run.done" ] && return 0
+  # one process per run, even with two runners over the same list
+  exec 9>"$dir/lock"
+  flock -n 9 || return 0
   local args=(--config "$root/simulator/scenes/paper.ini" --scene.phi="$phi" --contact.slipperiness="$sl"
               --protocol.seed="$seed" --protocol.wall_speed="$u" --protocol.strain_target="$strain"
               --integration.dt="$dt" --output.file="$dir/run.h5" --output.sample_every="$every"

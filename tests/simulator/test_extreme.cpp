@@ -157,7 +157,10 @@ TEST(ExtremeStiff, KnTimes1000RunsFromAPreparedStateAtAnAcceptedDt) {
 }
 
 TEST(ExtremeStop, DensestPackingCompressedWithFrictionStopsCleanlyAtTheOverlapBound) {
-  const Case c{"phi_0767_friction", {"scene.phi=0.767"}, nullptr};
+  // 0.767 of mobile spheres alone (Z0 = 13.3 d in the paper box, denser than any scene of the
+  // paper, whose 0.767 counts the wall spheres' halves): compressed with mu = 1 the overlaps
+  // pass the bound. In the paper's convention 0.767 compresses with friction within the bound.
+  const Case c{"phi_0767_friction", {"scene.phi=0.767", "scene.phi_convention=mobile"}, nullptr};
   try {
     run_simulation(cli_for(c));
     FAIL() << "expected the overlap bound to stop the compression";
