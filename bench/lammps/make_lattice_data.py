@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes a small LAMMPS data file (units si, atom_style sphere) for in.paper_bench.
 
-Mobile spheres (type 1: 0.9 d, type 2: 1.1 d, each of mass m as in SPEC section 2) sit on a
+Mobile spheres (type 1: 0.9 d, type 2: 1.1 d, each of mass m as in docs/model.md section 1) sit on a
 loose cubic lattice, spacing 1.2 d, so that nothing overlaps; two walls of fixed spheres of
 diameter d on a square lattice of spacing d, type 3 centred at z = 0 and type 4 at z = Z0.
 Random initial velocities make the spheres collide so that the contact law is exercised.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "quakes/analysis/errors.h"
 
@@ -10,7 +11,8 @@ namespace quakes {
 void SteadyParams::validate() const {
   if (!(std::isfinite(block) && block > 0)) throw InputError("steady.block must be > 0 (got " + exact_text(block) + ")");
   if (batches < 2) throw InputError("steady.batches must be >= 2 (got " + std::to_string(batches) + ")");
-  if (!(std::isfinite(z) && z > 0)) throw InputError("steady.z must be > 0 (got " + exact_text(z) + ")");
+  if (!(confidence > 0 && confidence < 1))
+    throw InputError("steady.confidence must be in (0, 1) (got " + exact_text(confidence) + ")");
   if (!(std::isfinite(window) && window > 0)) throw InputError("steady.window must be > 0 (got " + exact_text(window) + ")");
   if (!(std::isfinite(inertia_limit) && inertia_limit > 0))
     throw InputError("steady.inertia_limit must be > 0 (got " + exact_text(inertia_limit) + ")");
@@ -22,12 +24,48 @@ std::vector<ParamEntry> SteadyParams::entries() const {
   return {
       {"steady", "block", exact_text(block), "1", "strain width of the consecutive windows compared for drift"},
       {"steady", "batches", std::to_string(batches), "1", "batches per window for its batch-means error"},
-      {"steady", "z", exact_text(z), "1", "largest |trend of the window means| / its standard error for a steady run"},
+      {"steady", "confidence", exact_text(confidence), "1",
+       "two-sided level of the t-test of the trend of the window means (no trend: steady)"},
       {"steady", "window", exact_text(window), "1", "strain of the final averaging window"},
       {"steady", "inertia_limit", exact_text(inertia_limit), "1", "quasi-static bound on the inertia number"},
       {"steady", "inertia_fraction", exact_text(inertia_fraction), "1",
        "largest fraction of shear samples above inertia_limit for a quasi-static run"},
   };
+}
+
+double student_t_cdf(double t, int nu) {
+  // Abramowitz and Stegun 26.7.3-4: A(t|nu) = P(|T| <= t) as a finite series in theta.
+  const double th = std::atan(std::abs(t) / std::sqrt(static_cast<double>(nu)));
+  const double c2 = std::cos(th) * std::cos(th), sn = std::sin(th);
+  double a;
+  if (nu % 2 == 1) {
+    double sum = 0, term = 1;
+    if (nu > 1) {
+      sum = 1;
+      for (int k = 1; 2 * k + 1 <= nu - 2; ++k) {
+        term *= c2 * (2.0 * k) / (2.0 * k + 1);
+        sum += term;
+      }
+    }
+    a = 2.0 / 3.14159265358979323846 * (th + (nu > 1 ? sn * std::cos(th) * sum : 0.0));
+  } else {
+    double sum = 1, term = 1;
+    for (int k = 1; 2 * k <= nu - 2; ++k) {
+      term *= c2 * (2.0 * k - 1) / (2.0 * k);
+      sum += term;
+    }
+    a = sn * sum;
+  }
+  return t >= 0 ? 0.5 + 0.5 * a : 0.5 - 0.5 * a;
+}
+
+double student_t_quantile(double q, int nu) {
+  double lo = -1e4, hi = 1e4;  // t_0.9995(1) = 636.6: far inside
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (student_t_cdf(mid, nu) < q) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 WindowMean window_mean(std::span<const double> strain, std::span<const double> x, std::size_t from, std::size_t to,
@@ -98,7 +136,7 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
   // window's middle strain, its standard error from the residuals (K - k0 - 2 degrees of
   // freedom). The scatter of the means themselves measures the noise, so fluctuations slower
   // than a batch (which make the within-window errors too small) do not pass for drift.
-  auto trend = [&](const std::vector<WindowMean>& b, std::size_t k0, double* t_ratio) {
+  auto trend = [&](const std::vector<WindowMean>& b, std::size_t k0, double* t_ratio, double* t_limit) {
     const std::size_t m = b.size() - k0;
     double sx = 0, sy = 0;
     for (std::size_t k = k0; k < b.size(); ++k) {
@@ -121,15 +159,17 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
     }
     const double se = std::sqrt(rss / static_cast<double>(m - 2) / sxx);
     *t_ratio = se > 0 ? std::abs(slope) / se : (slope == 0 ? 0.0 : INFINITY);
-    return *t_ratio <= p.z;
+    *t_limit = student_t_quantile(0.5 + 0.5 * p.confidence, static_cast<int>(m - 2));
+    return *t_ratio <= *t_limit;
   };
   std::string last_fail;
   for (std::size_t k0 = 0; k0 + 3 <= n_blocks; ++k0) {
-    double tn = 0, tr = 0;
-    const bool ok_n = trend(r.blocks_nC, k0, &tn), ok_r = trend(r.blocks_rhoEE, k0, &tr);
-    const std::string what = "windows from strain " + exact_text(r.blocks_nC[k0].strain_from) +
-                             ": trend / its error = " + exact_text(tn) + " (n_C), " + exact_text(tr) +
-                             " (rho_EE), limit z = " + exact_text(p.z);
+    double tn = 0, tr = 0, lim = 0;
+    const bool ok_n = trend(r.blocks_nC, k0, &tn, &lim), ok_r = trend(r.blocks_rhoEE, k0, &tr, &lim);
+    char t_text[160];
+    std::snprintf(t_text, sizeof t_text, ": |trend| / its error = %.3g (n_C), %.3g (rho_EE), t limit %.3g (%zu dof)",
+                  tn, tr, lim, n_blocks - k0 - 2);
+    const std::string what = "windows from strain " + exact_text(r.blocks_nC[k0].strain_from) + t_text;
     if (ok_n && ok_r) {
       const double from = r.blocks_nC[k0].strain_from;
       if (r.final_window_short || from > r.final_nC.strain_from + 1e-12) {

@@ -6,8 +6,9 @@
 // mean and a batch-means standard error (the window split into `batches` equal batches,
 // se = sd(batch means) / sqrt(batches); Flyvbjerg and Petersen 1989, J. Chem. Phys. 91, 461).
 // Drift is judged from the window means themselves: over windows k0 .. K-1 (at least three),
-// the least-squares slope of the means against strain must be within z of its standard error
-// (from the residuals of the fit), for n_C and rho_EE alike. The run is steady from the start
+// the least-squares slope of the means against strain must not differ from 0 at the given
+// confidence: |slope| / se <= t quantile with K - k0 - 2 degrees of freedom, se from the
+// residuals of the fit, for n_C and rho_EE alike. The run is steady from the start
 // of the earliest such k0, and is called steady when that start lies at or before the final
 // averaging window. Using the scatter of the window means rather than their within-window
 // errors keeps fluctuations slower than a batch (quake cycles, slow rearrangements; measured:
@@ -32,7 +33,7 @@ namespace quakes {
 struct SteadyParams {
   double block = 0.5;             // strain width of the windows compared for drift
   int batches = 10;               // batches per window for its standard error
-  double z = 2.0;                 // largest |trend| / its standard error for a steady run
+  double confidence = 0.95;       // two-sided level of the t-test of the trend (no trend: steady)
   double window = 1.0;            // strain of the final averaging window
   double inertia_limit = 1e-2;    // quasi-static bound on I
   double inertia_fraction = 0.01; // largest fraction of samples above it for a quasi-static run
@@ -72,6 +73,10 @@ struct QuasiStatic {
   bool quasi_static = true;
   std::string reason;
 };
+
+// Student's t distribution for integer nu >= 1 (CDF, and its quantile by bisection).
+double student_t_cdf(double t, int nu);
+double student_t_quantile(double q, int nu);
 
 QuasiStatic quasi_static(std::span<const double> inertia_number, const SteadyParams& p);
 

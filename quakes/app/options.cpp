@@ -114,8 +114,8 @@ Options parse_command_line(int argc, char** argv) {
                     "strain width of the consecutive windows compared for drift")(
       "steady.batches", po::value(&o.steady.batches)->default_value(o.steady.batches),
       "batches per window for its batch-means error")(
-      "steady.z", po::value(&o.steady.z)->default_value(o.steady.z, exact_text(o.steady.z)),
-      "largest |trend of the window means| / its standard error for a steady run")(
+      "steady.confidence", po::value(&o.steady.confidence)->default_value(o.steady.confidence, exact_text(o.steady.confidence)),
+      "two-sided level of the t-test of the trend of the window means (no trend: steady)")(
       "steady.window", po::value(&o.steady.window)->default_value(o.steady.window, exact_text(o.steady.window)),
       "strain of the final averaging window")(
       "steady.inertia_limit",
