@@ -11,8 +11,7 @@ namespace quakes {
 void SteadyParams::validate() const {
   if (!(std::isfinite(block) && block > 0)) throw InputError("steady.block must be > 0 (got " + exact_text(block) + ")");
   if (batches < 2) throw InputError("steady.batches must be >= 2 (got " + std::to_string(batches) + ")");
-  if (!(confidence > 0 && confidence < 1))
-    throw InputError("steady.confidence must be in (0, 1) (got " + exact_text(confidence) + ")");
+  if (!(std::isfinite(batch) && batch > 0)) throw InputError("steady.batch must be > 0 (got " + exact_text(batch) + ")");
   if (!(std::isfinite(window) && window > 0)) throw InputError("steady.window must be > 0 (got " + exact_text(window) + ")");
   if (!(std::isfinite(inertia_limit) && inertia_limit > 0))
     throw InputError("steady.inertia_limit must be > 0 (got " + exact_text(inertia_limit) + ")");
@@ -22,50 +21,14 @@ void SteadyParams::validate() const {
 
 std::vector<ParamEntry> SteadyParams::entries() const {
   return {
-      {"steady", "block", exact_text(block), "1", "strain width of the consecutive windows compared for drift"},
+      {"steady", "block", exact_text(block), "1", "strain width of the reported windows (means and errors along the run)"},
       {"steady", "batches", std::to_string(batches), "1", "batches per window for its batch-means error"},
-      {"steady", "confidence", exact_text(confidence), "1",
-       "two-sided level of the t-test of the trend of the window means (no trend: steady)"},
+      {"steady", "batch", exact_text(batch), "1", "strain width of the batch means the MSER truncation works on"},
       {"steady", "window", exact_text(window), "1", "strain of the final averaging window"},
       {"steady", "inertia_limit", exact_text(inertia_limit), "1", "quasi-static bound on the inertia number"},
       {"steady", "inertia_fraction", exact_text(inertia_fraction), "1",
        "largest fraction of shear samples above inertia_limit for a quasi-static run"},
   };
-}
-
-double student_t_cdf(double t, int nu) {
-  // Abramowitz and Stegun 26.7.3-4: A(t|nu) = P(|T| <= t) as a finite series in theta.
-  const double th = std::atan(std::abs(t) / std::sqrt(static_cast<double>(nu)));
-  const double c2 = std::cos(th) * std::cos(th), sn = std::sin(th);
-  double a;
-  if (nu % 2 == 1) {
-    double sum = 0, term = 1;
-    if (nu > 1) {
-      sum = 1;
-      for (int k = 1; 2 * k + 1 <= nu - 2; ++k) {
-        term *= c2 * (2.0 * k) / (2.0 * k + 1);
-        sum += term;
-      }
-    }
-    a = 2.0 / 3.14159265358979323846 * (th + (nu > 1 ? sn * std::cos(th) * sum : 0.0));
-  } else {
-    double sum = 1, term = 1;
-    for (int k = 1; 2 * k <= nu - 2; ++k) {
-      term *= c2 * (2.0 * k - 1) / (2.0 * k);
-      sum += term;
-    }
-    a = sn * sum;
-  }
-  return t >= 0 ? 0.5 + 0.5 * a : 0.5 - 0.5 * a;
-}
-
-double student_t_quantile(double q, int nu) {
-  double lo = -1e4, hi = 1e4;  // t_0.9995(1) = 636.6: far inside
-  for (int k = 0; k < 200; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    if (student_t_cdf(mid, nu) < q) lo = mid; else hi = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 WindowMean window_mean(std::span<const double> strain, std::span<const double> x, std::size_t from, std::size_t to,
@@ -128,63 +91,62 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
     r.blocks_nC.push_back(window_mean(strain, n_C, edge[k], edge[k + 1], p.batches));
     r.blocks_rhoEE.push_back(window_mean(strain, rho_EE, edge[k], edge[k + 1], p.batches));
   }
-  if (n_blocks < 3) {
-    r.reason = "shorter than three windows of " + exact_text(p.block) + " strain";
+  // MSER on batch means of `batch` strain, aligned on the end (White 1997; Franklin and
+  // White 2008): for each truncation d, MSER(d) = sum_{i>d} (y_i - ybar_d)^2 / (B - d)^2;
+  // the steady part starts after the d that minimises it, searched over the first half.
+  const auto n_batch = static_cast<std::size_t>(std::floor((end - strain[0]) / p.batch + 1e-9));
+  if (n_batch < 4) {
+    r.reason = "shorter than four batches of " + exact_text(p.batch) + " strain";
     return r;
   }
-  // Trend of the window means over windows k0 .. K-1: least-squares slope b against the
-  // window's middle strain, its standard error from the residuals (K - k0 - 2 degrees of
-  // freedom). The scatter of the means themselves measures the noise, so fluctuations slower
-  // than a batch (which make the within-window errors too small) do not pass for drift.
-  auto trend = [&](const std::vector<WindowMean>& b, std::size_t k0, double* t_ratio, double* t_limit) {
-    const std::size_t m = b.size() - k0;
-    double sx = 0, sy = 0;
-    for (std::size_t k = k0; k < b.size(); ++k) {
-      sx += 0.5 * (b[k].strain_from + b[k].strain_to);
-      sy += b[k].mean;
+  std::vector<std::size_t> bedge(n_batch + 1);
+  for (std::size_t k = 0; k <= n_batch; ++k)
+    bedge[k] = k == n_batch ? n : first_at(end - static_cast<double>(n_batch - k) * p.batch);
+  auto mser = [&](std::span<const double> x, double* score) {
+    std::vector<double> y(n_batch);
+    for (std::size_t k = 0; k < n_batch; ++k)
+      y[k] = bedge[k + 1] > bedge[k] ? mean(x.subspan(bedge[k], bedge[k + 1] - bedge[k])) : x[bedge[k]];
+    std::size_t best = 0;
+    double best_v = INFINITY;
+    double sum = 0, sum2 = 0;  // of y[d..] accumulated from the end
+    std::vector<double> v(n_batch, INFINITY);
+    for (std::size_t d = n_batch; d-- > 0;) {
+      sum += y[d];
+      sum2 += y[d] * y[d];
+      const double m = static_cast<double>(n_batch - d);
+      if (m < 2) continue;
+      const double ss = std::max(0.0, sum2 - sum * sum / m);
+      v[d] = ss / (m * m);
     }
-    const double mx = sx / static_cast<double>(m), my = sy / static_cast<double>(m);
-    double sxx = 0, sxy = 0;
-    for (std::size_t k = k0; k < b.size(); ++k) {
-      const double x = 0.5 * (b[k].strain_from + b[k].strain_to) - mx;
-      sxx += x * x;
-      sxy += x * (b[k].mean - my);
-    }
-    const double slope = sxy / sxx;
-    double rss = 0;
-    for (std::size_t k = k0; k < b.size(); ++k) {
-      const double x = 0.5 * (b[k].strain_from + b[k].strain_to) - mx;
-      const double e = b[k].mean - my - slope * x;
-      rss += e * e;
-    }
-    const double se = std::sqrt(rss / static_cast<double>(m - 2) / sxx);
-    *t_ratio = se > 0 ? std::abs(slope) / se : (slope == 0 ? 0.0 : INFINITY);
-    *t_limit = student_t_quantile(0.5 + 0.5 * p.confidence, static_cast<int>(m - 2));
-    return *t_ratio <= *t_limit;
-  };
-  std::string last_fail;
-  for (std::size_t k0 = 0; k0 + 3 <= n_blocks; ++k0) {
-    double tn = 0, tr = 0, lim = 0;
-    const bool ok_n = trend(r.blocks_nC, k0, &tn, &lim), ok_r = trend(r.blocks_rhoEE, k0, &tr, &lim);
-    char t_text[160];
-    std::snprintf(t_text, sizeof t_text, ": |trend| / its error = %.3g (n_C), %.3g (rho_EE), t limit %.3g (%zu dof)",
-                  tn, tr, lim, n_blocks - k0 - 2);
-    const std::string what = "windows from strain " + exact_text(r.blocks_nC[k0].strain_from) + t_text;
-    if (ok_n && ok_r) {
-      const double from = r.blocks_nC[k0].strain_from;
-      if (r.final_window_short || from > r.final_nC.strain_from + 1e-12) {
-        r.reason = "no significant trend only " + what + ", after the start of the final averaging window";
-        return r;
+    // Searched over the first half only: near the end MSER(d) rests on a few batches and
+    // falls to 0 by chance (the statistic's known end effect).
+    for (std::size_t d = 0; 2 * d <= n_batch; ++d)
+      if (v[d] < best_v) {
+        best_v = v[d];
+        best = d;
       }
-      r.steady = true;
-      r.steady_strain = from;
-      r.reason = "no significant trend in the " + std::to_string(n_blocks - k0) + " " + what +
-                 (last_fail.empty() ? "" : "; a trend from the window before: " + last_fail);
-      return r;
-    }
-    last_fail = what;
+    *score = best_v;
+    return best;
+  };
+  double s_n = 0, s_r = 0;
+  const std::size_t d_n = mser(n_C, &s_n), d_r = mser(rho_EE, &s_r);
+  const std::size_t d = std::max(d_n, d_r);
+  const double from = strain[bedge[d]];
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "MSER truncation after %zu (n_C) and %zu (rho_EE) of %zu batches of %g strain: steady part from strain %.4g",
+                d_n, d_r, n_batch, p.batch, from);
+  if (2 * d >= n_batch - 1) {
+    r.reason = std::string(text) + ", at the end of the search range (half the run): drifting, or too short to tell";
+    return r;
   }
-  r.reason = "a significant trend in every run of three or more windows up to the end; the last: " + last_fail;
+  if (r.final_window_short || from > r.final_nC.strain_from + 1e-12) {
+    r.reason = std::string(text) + ", after the start of the final averaging window";
+    return r;
+  }
+  r.steady = true;
+  r.steady_strain = from;
+  r.reason = text;
   return r;
 }
 
@@ -204,6 +166,7 @@ QuasiStatic quasi_static(std::span<const double> inertia, const SteadyParams& p)
     }
   }
   if (q.n == 0) {
+    q.quasi_static = false;
     q.reason = "no samples";
     return q;
   }

@@ -1,20 +1,22 @@
 // quakes/analysis/steady.h -- has a run stopped drifting, what are its time averages, and did
 // it stay quasi-static.
 //
-// Steady state. The shear series is cut, from its end backwards, into consecutive windows of
-// `block` strain (a leading remainder shorter than a window is dropped); each window has a
-// mean and a batch-means standard error (the window split into `batches` equal batches,
-// se = sd(batch means) / sqrt(batches); Flyvbjerg and Petersen 1989, J. Chem. Phys. 91, 461).
-// Drift is judged from the window means themselves: over windows k0 .. K-1 (at least three),
-// the least-squares slope of the means against strain must not differ from 0 at the given
-// confidence: |slope| / se <= t quantile with K - k0 - 2 degrees of freedom, se from the
-// residuals of the fit, for n_C and rho_EE alike. The run is steady from the start
-// of the earliest such k0, and is called steady when that start lies at or before the final
-// averaging window. Using the scatter of the window means rather than their within-window
-// errors keeps fluctuations slower than a batch (quake cycles, slow rearrangements; measured:
-// window means scatter about twice their batch-means errors in quaking runs) from passing for
-// drift. Time averages are taken over the last `window` strain (Tsai et al., Appendix A: "a
-// shear strain ~O(1) at the end"), with the batch-means error.
+// Steady state. The start of the steady part is the MSER truncation point (marginal standard
+// error rule: White 1997, Simulation 69, 323; Franklin and White 2008, Proc. Winter
+// Simulation Conf.): the series is cut, from its end backwards, into batches of `batch` strain
+// (a leading remainder is dropped), y_1 .. y_B their means, and the truncation d minimises
+//     MSER(d) = sum_{i > d} (y_i - mean(y_{d+1..B}))^2 / (B - d)^2,
+// the squared standard error of the mean of what is kept, over the first half, d <= B/2
+// (nearer the end MSER rests on a few batches and falls to 0 by chance). It is found for
+// n_C and rho_EE; the later one counts. A minimum at the end of that range (d >= (B-1)/2)
+// means the run is still drifting or too short to tell (not steady); so does a steady part
+// that starts after the final averaging window. Time averages are taken over the last `window` strain
+// (Tsai et al., Appendix A: "a shear strain ~O(1) at the end"), with a batch-means error (the
+// window split into `batches` equal batches, se = sd(batch means) / sqrt(batches); the
+// samples left over by the division count in the mean but not in the error). For a view of
+// the run, windows of `block` strain carry the same mean and error. A caution measured on
+// quaking runs: window means scatter about twice their batch-means errors (quake cycles and
+// slow rearrangements outlast a batch), so those errors are lower bounds.
 //
 // Quasi-static. Tsai et al. keep every run at an inertia number I << 1e-2. The fraction of
 // shear samples with I > inertia_limit (samples with P <= 0, I = +inf, count as above) is
@@ -31,9 +33,9 @@
 namespace quakes {
 
 struct SteadyParams {
-  double block = 0.5;             // strain width of the windows compared for drift
+  double batch = 0.05;            // strain width of the batch means of the MSER truncation
+  double block = 0.5;             // strain width of the reported windows
   int batches = 10;               // batches per window for its standard error
-  double confidence = 0.95;       // two-sided level of the t-test of the trend (no trend: steady)
   double window = 1.0;            // strain of the final averaging window
   double inertia_limit = 1e-2;    // quasi-static bound on I
   double inertia_fraction = 0.01; // largest fraction of samples above it for a quasi-static run
@@ -52,7 +54,7 @@ struct SteadyResult {
   std::vector<WindowMean> blocks_nC, blocks_rhoEE;  // in strain order
   bool steady = false;
   double steady_strain = 0;   // NaN when not steady
-  std::string reason;         // the trend test that decided, or why too short
+  std::string reason;         // the truncation found, or why not steady
   WindowMean final_nC, final_rhoEE, final_shear_stress;  // over the last `window` strain
   bool final_window_short = false;  // the series is shorter than `window`: whole series used
 };
@@ -73,10 +75,6 @@ struct QuasiStatic {
   bool quasi_static = true;
   std::string reason;
 };
-
-// Student's t distribution for integer nu >= 1 (CDF, and its quantile by bisection).
-double student_t_cdf(double t, int nu);
-double student_t_quantile(double q, int nu);
 
 QuasiStatic quasi_static(std::span<const double> inertia_number, const SteadyParams& p);
 

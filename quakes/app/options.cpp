@@ -111,11 +111,11 @@ Options parse_command_line(int argc, char** argv) {
       "net n_C change (noise scales of dn_C) that types an energy release without an n_C jump");
   po::options_description sty("steady state and quasi-static check");
   sty.add_options()("steady.block", po::value(&o.steady.block)->default_value(o.steady.block, exact_text(o.steady.block)),
-                    "strain width of the consecutive windows compared for drift")(
+                    "strain width of the reported windows (means and errors along the run)")(
       "steady.batches", po::value(&o.steady.batches)->default_value(o.steady.batches),
       "batches per window for its batch-means error")(
-      "steady.confidence", po::value(&o.steady.confidence)->default_value(o.steady.confidence, exact_text(o.steady.confidence)),
-      "two-sided level of the t-test of the trend of the window means (no trend: steady)")(
+      "steady.batch", po::value(&o.steady.batch)->default_value(o.steady.batch, exact_text(o.steady.batch)),
+      "strain width of the batch means the MSER truncation works on")(
       "steady.window", po::value(&o.steady.window)->default_value(o.steady.window, exact_text(o.steady.window)),
       "strain of the final averaging window")(
       "steady.inertia_limit",
