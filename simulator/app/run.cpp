@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 #include "formats/checkpoint.h"
@@ -43,10 +44,8 @@ formats::RecordHeader make_header(const Config& c, const std::string& ini, const
 Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini) {
   // Checkpoints written before scene.phi_convention existed meant the mobile-only phi: read them so.
   std::string text = config_text;
-  if (text.find("phi_convention") == std::string::npos) {
-    const auto at = text.find("[scene]\n");
-    if (at != std::string::npos) text.insert(at + 8, "phi_convention = mobile\n");
-  }
+  static const std::regex has_key(R"((^|\n)[ \t]*phi_convention[ \t]*=)");
+  if (!std::regex_search(text, has_key)) text = "[scene]\nphi_convention = mobile\n" + text;
   Config c = parse_ini_text(text, overrides, ini);
   if (!c.start_file.empty()) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
   return c;

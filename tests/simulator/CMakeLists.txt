@@ -16,3 +16,11 @@ endforeach()
 add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300)
+
+# shearsim --dry-run (run as a process too), old checkpoints' phi convention, and the
+# end-of-run quasi-static counters.
+add_executable(test_dry_run test_dry_run.cpp)
+target_link_libraries(test_dry_run PRIVATE simcore GTest::gtest_main)
+target_compile_definitions(test_dry_run PRIVATE SHEARSIM_BIN="$<TARGET_FILE:shearsim>")
+add_dependencies(test_dry_run shearsim)
+gtest_discover_tests(test_dry_run DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
