@@ -22,6 +22,8 @@ void RegimeParams::validate() const {
   if (!(quake_fraction > 0 && quake_fraction < 1))
     throw InputError("regime.quake_fraction must be in (0, 1) (got " + exact_text(quake_fraction) + ")");
   if (min_events < 1) throw InputError("regime.min_events must be >= 1 (got " + std::to_string(min_events) + ")");
+  if (!(std::isfinite(min_rate) && min_rate >= 0))
+    throw InputError("regime.min_rate must be >= 0 (got " + exact_text(min_rate) + ")");
   if (!(type_fraction > 0.5 && type_fraction <= 1))
     throw InputError("regime.type_fraction must be in (0.5, 1] (got " + exact_text(type_fraction) + ")");
   if (!(std::isfinite(mu_split) && mu_split > 0))
@@ -34,7 +36,8 @@ std::vector<ParamEntry> RegimeParams::entries() const {
   return {
       {"regime", "quake_fraction", exact_text(quake_fraction), "1",
        "fraction of increments below drop_level at or above which a run is quaking"},
-      {"regime", "min_events", std::to_string(min_events), "1", "fewest events for a quaking run"},
+      {"regime", "min_events", std::to_string(min_events), "1", "fewest quakes for a quaking run"},
+      {"regime", "min_rate", exact_text(min_rate), "1", "fewest quakes per unit strain for a quaking run"},
       {"regime", "type_fraction", exact_text(type_fraction), "1", "share of one type for a pure Type-I/II label"},
       {"regime", "mu_split", exact_text(mu_split), "1", "mean friction coefficient between full friction and free slipping"},
       {"regime", "release_type_sigma", exact_text(release_type_sigma), "1",
@@ -49,13 +52,16 @@ RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p) {
   const std::size_t n_events = n1 + n2;
   r.type1_fraction = n_events > 0 ? static_cast<double>(n1) / static_cast<double>(n_events) : std::nan("");
   r.cdf_contains_half = in.cdf_ci_low <= 0.5 && 0.5 <= in.cdf_ci_high;
-  r.quaking = in.frac_below >= p.quake_fraction && n_events >= static_cast<std::size_t>(p.min_events);
+  const double rate = in.strain_span > 0 ? static_cast<double>(n_events) / in.strain_span : 0.0;
+  r.quaking = in.frac_below >= p.quake_fraction && n_events >= static_cast<std::size_t>(p.min_events) &&
+              rate >= p.min_rate;
   const std::string cdf = "CDF at 0 in [" + exact_text(in.cdf_ci_low) + ", " + exact_text(in.cdf_ci_high) + "]";
   const std::string fb = "frac_below = " + exact_text(in.frac_below) + " (quake_fraction " +
                          exact_text(p.quake_fraction) + "), " + std::to_string(n_events) + " quakes (" +
                          std::to_string(in.n_type1) + " + " + std::to_string(in.n_type2) + " n_C jumps, " +
                          std::to_string(in.n_release1) + " + " + std::to_string(in.n_release2) +
-                         " typed releases without one; min_events " + std::to_string(p.min_events) + ")";
+                         " typed releases without one; min_events " + std::to_string(p.min_events) + "), " +
+                         exact_text(rate) + " per unit strain (min_rate " + exact_text(p.min_rate) + ")";
   if (r.cdf_contains_half) {
     r.regime = Regime::kFullyUnjammed;
     r.reason = cdf + " contains 0.5";

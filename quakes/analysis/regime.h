@@ -6,7 +6,8 @@
 //     F(0), increments.h) contains 0.5: no bias between release and accumulation of elastic
 //     energy (Tsai et al., Fig. 7c: every packed state has F(0) < 0.5).
 //  2. quaking: frac_below = P(drho_EE/mean < -0.1) >= quake_fraction and at least
-//     min_events quakes. Tsai et al. (section IV) read a few per cent for quaking
+//     min_events quakes and at least min_rate quakes per unit strain (quaking recurs: a
+//     couple of events in a long run is not a quaking state). Tsai et al. (section IV) read a few per cent for quaking
 //     states and well under 0.1 % for the others; the default 0.5 % sits between the two on
 //     a log scale. The quakes are the n_C-jump events (detect.h) and the energy releases
 //     that overlap none of them and whose n_C change is typed (detect_releases, with
@@ -37,7 +38,8 @@ const char* regime_name(Regime r);
 
 struct RegimeParams {
   double quake_fraction = 0.005;  // frac_below at or above which a run is quaking
-  int min_events = 2;             // and at least this many events
+  int min_events = 2;             // and at least this many quakes
+  double min_rate = 1.0;          // and at least this many quakes per unit strain
   double type_fraction = 0.8;     // share of one type for a pure Type-I / Type-II label
   double mu_split = 0.5;          // mean mu between full friction and free slipping
   double release_type_sigma = 2.0; // n_C change (noise scales) that types an energy release
@@ -52,6 +54,7 @@ struct RegimeInput {
   std::size_t n_type1 = 0, n_type2 = 0;    // n_C-jump events
   std::size_t n_release1 = 0, n_release2 = 0;  // typed releases that overlap no n_C-jump event
   double mean_mu = 0;                      // time average of the mean friction coefficient
+  double strain_span = 0;                  // strain covered by the series (for the quake rate)
 };
 
 struct RegimeResult {

@@ -72,13 +72,16 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
   }
   const double end = strain[n - 1];
   // Index of the first sample with strain >= s.
-  auto first_at = [&](double s) {
-    return static_cast<std::size_t>(std::lower_bound(strain.begin(), strain.end(), s) - strain.begin());
+  // Index of the first sample with strain >= s, where a sample within 1e-9 of a window's
+  // width below s counts as on the edge (end - k width is not exact in floating point).
+  auto first_at = [&](double s, double width) {
+    return static_cast<std::size_t>(std::lower_bound(strain.begin(), strain.end(), s - 1e-9 * width) -
+                                    strain.begin());
   };
   // Final window.
   const double w_from = end - p.window;
   r.final_window_short = w_from < strain[0];
-  const std::size_t f0 = r.final_window_short ? 0 : first_at(w_from);
+  const std::size_t f0 = r.final_window_short ? 0 : first_at(w_from, p.window);
   r.final_nC = window_mean(strain, n_C, f0, n, p.batches);
   r.final_rhoEE = window_mean(strain, rho_EE, f0, n, p.batches);
   r.final_shear_stress = window_mean(strain, shear_stress, f0, n, p.batches);
@@ -86,7 +89,7 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
   const auto n_blocks = static_cast<std::size_t>(std::floor((end - strain[0]) / p.block + 1e-9));
   std::vector<std::size_t> edge(n_blocks + 1);
   for (std::size_t k = 0; k <= n_blocks; ++k)
-    edge[k] = k == n_blocks ? n : first_at(end - static_cast<double>(n_blocks - k) * p.block);
+    edge[k] = k == n_blocks ? n : first_at(end - static_cast<double>(n_blocks - k) * p.block, p.block);
   for (std::size_t k = 0; k < n_blocks; ++k) {
     r.blocks_nC.push_back(window_mean(strain, n_C, edge[k], edge[k + 1], p.batches));
     r.blocks_rhoEE.push_back(window_mean(strain, rho_EE, edge[k], edge[k + 1], p.batches));
@@ -101,7 +104,7 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
   }
   std::vector<std::size_t> bedge(n_batch + 1);
   for (std::size_t k = 0; k <= n_batch; ++k)
-    bedge[k] = k == n_batch ? n : first_at(end - static_cast<double>(n_batch - k) * p.batch);
+    bedge[k] = k == n_batch ? n : first_at(end - static_cast<double>(n_batch - k) * p.batch, p.batch);
   auto mser = [&](std::span<const double> x, double* score) {
     std::vector<double> y(n_batch);
     for (std::size_t k = 0; k < n_batch; ++k)
@@ -140,7 +143,12 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
     r.reason = std::string(text) + ", at the end of the search range (half the run): drifting, or too short to tell";
     return r;
   }
-  if (r.final_window_short || from > r.final_nC.strain_from + 1e-12) {
+  if (r.final_window_short) {
+    r.reason = std::string(text) + "; but the series is shorter than the final averaging window (" +
+               exact_text(p.window) + " strain)";
+    return r;
+  }
+  if (from > r.final_nC.strain_from + 1e-12) {
     r.reason = std::string(text) + ", after the start of the final averaging window";
     return r;
   }

@@ -89,8 +89,8 @@ std::vector<ParamEntry> steady_entries(const Analysis& a) {
   auto b = [](bool v) { return std::string(v ? "true" : "false"); };
   return {
       {"derived", "steady_state", b(t.steady), "", "n_C and rho_EE stopped drifting (steady.*)"},
-      {"derived", "steady_strain", exact_text(t.steady_strain), "1", "strain from which the windows agree (NaN: not steady)"},
-      {"derived", "steady_reason", t.reason, "", "the windows that decided"},
+      {"derived", "steady_strain", exact_text(t.steady_strain), "1", "start of the steady part, the MSER truncation (NaN: not steady)"},
+      {"derived", "steady_reason", t.reason, "", "the truncation found, or why not steady"},
       {"derived", "final_window_from", exact_text(t.final_nC.strain_from), "1", "start strain of the averaging window"},
       {"derived", "final_window_short", b(t.final_window_short), "", "series shorter than steady.window: all of it averaged"},
       {"derived", "final_mean_nC", exact_text(t.final_nC.mean), "1", "mean n_C over the final window"},
@@ -205,6 +205,7 @@ RegimeResult regime_of(const Analysis& a, const Options& o) {
   in.n_release1 = a.rel.n_type1_without_event;
   in.n_release2 = a.rel.n_type2_without_event;
   in.mean_mu = a.mean_mu;
+  in.strain_span = a.run.strain.back() - a.run.strain.front();
   return classify_regime(in, o.reg);
 }
 

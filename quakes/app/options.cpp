@@ -101,7 +101,9 @@ Options parse_command_line(int argc, char** argv) {
   reg.add_options()("regime.quake_fraction", po::value(&o.reg.quake_fraction)->default_value(o.reg.quake_fraction, exact_text(o.reg.quake_fraction)),
                     "frac_below at or above which a run is quaking")(
       "regime.min_events", po::value(&o.reg.min_events)->default_value(o.reg.min_events),
-      "fewest events for a quaking run")(
+      "fewest quakes for a quaking run")(
+      "regime.min_rate", po::value(&o.reg.min_rate)->default_value(o.reg.min_rate, exact_text(o.reg.min_rate)),
+      "fewest quakes per unit strain for a quaking run")(
       "regime.type_fraction", po::value(&o.reg.type_fraction)->default_value(o.reg.type_fraction, exact_text(o.reg.type_fraction)),
       "share of one type for a pure Type-I/II label")(
       "regime.mu_split", po::value(&o.reg.mu_split)->default_value(o.reg.mu_split, exact_text(o.reg.mu_split)),

@@ -14,9 +14,9 @@ mkdir -p "$out"
 [ -x "$out/shearsim" ] || cp "$root/build/bin/shearsim" "$out/shearsim"
 "$out/shearsim" --help >/dev/null  # the frozen binary runs
 one() {
-  # phi sl seed U dt sample_every strain
-  local phi=$1 sl=$2 seed=$3 u=$4 dt=$5 every=$6 strain=$7
-  local dir="$out/phi${phi}_sl${sl}_s${seed}"
+  # phi sl seed U dt sample_every strain [tag]
+  local phi=$1 sl=$2 seed=$3 u=$4 dt=$5 every=$6 strain=$7 tag=${8:-}
+  local dir="$out/phi${phi}_sl${sl}_s${seed}${tag:+_$tag}"
   mkdir -p "$dir"
   [ -f "$dir/run.done" ] && return 0
   # one process per run, even with two runners over the same list

@@ -36,6 +36,10 @@ PAPER = {
 }
 
 
+# The campaign's wall speed per point (table rows at another U are extra runs).
+PAPER_U = {k: (0.001 if (k[0] == 0.622 and k[1] >= 1) else 0.01) for k in PAPER}
+
+
 def param(d, section, key):
     return d["parameters"][section][key]
 
@@ -93,14 +97,14 @@ def main():
         runs.append(dict(name=name, phi=round(phi, 3), sl=sl, u=u, dt=dt, seed=seed, s=s, wall=wall))
     groups = defaultdict(list)
     for r in runs:
-        groups[(r["phi"], r["sl"])].append(r)
+        groups[(r["phi"], r["sl"], r["u"])].append(r)
 
     cols = ["phi", "Sl", "U_m_s", "dt_s", "seeds", "strain", "regime_per_seed", "events_I", "events_II",
             "releases_I_II_without_event", "C", "C_err", "cdf0", "cdf0_err", "frac_below_0p1", "frac_below_err",
             "mean_nC", "mean_nC_err", "mean_rhoEE_Pa", "mean_rhoEE_err", "steady_strain_per_seed",
             "median_I", "frac_I_above_1e-2", "quasi_static_per_seed", "wall_s_per_run", "paper"]
     rows = []
-    for key in sorted(groups, key=lambda k: (-k[0], k[1])):
+    for key in sorted(groups, key=lambda k: (-k[0], k[1], -k[2])):
         g = sorted(groups[key], key=lambda r: r["seed"])
         ss = [r["s"] for r in g]
 
@@ -131,7 +135,8 @@ def main():
             "frac_I_above_1e-2": max(s["quasi_static"]["frac_above"] for s in ss),
             "quasi_static_per_seed": " / ".join("yes" if s["quasi_static"]["quasi_static"] else "no" for s in ss),
             "wall_s_per_run": round(sum(r["wall"] or 0 for r in g) / len(g)),
-            "paper": PAPER.get(key, ""),
+            "paper": PAPER.get(key[:2], "") if abs(key[2] - PAPER_U.get(key[:2], key[2])) < 1e-12 else
+                     "(slower wall than the campaign's point)",
         })
     with open(os.path.join(out, "table.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)

@@ -299,3 +299,43 @@ TEST(Detect, BadSeriesAreRefused) {
   std::vector<double> empty;
   EXPECT_THROW(detect_events(empty, empty, empty, empty, IncrementParams{}, DetectParams{}), DataError);
 }
+
+// Energy releases typed by the n_C change across them (detect_releases).
+TEST(Releases, SteepDropsAreFoundAndTypedByTheNcChange) {
+  // 40 samples per unit of 0.006 strain at lag 10: a sawtooth of rho_EE with drops at known
+  // samples, n_C up by 0.5 at the first drop, down by 0.5 at the second, flat at the third.
+  const std::size_t n = 3000;
+  std::vector<double> t(n), g(n), nc(n, 6.0), rho(n);
+  const double step = 0.0006;
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = static_cast<double>(i);
+    g[i] = step * static_cast<double>(i);
+    rho[i] = 100.0 + 0.02 * static_cast<double>(i % 1000);   // slow rise, drop of 20 every 1000
+    nc[i] += 1e-3 * std::sin(0.7 * static_cast<double>(i));  // noise scale of dn_C
+  }
+  for (std::size_t i = 1000; i < n; ++i) nc[i] += 0.5;
+  for (std::size_t i = 2000; i < n; ++i) nc[i] -= 0.5 + 0.5;  // n_C drops at 2000 ...
+  for (std::size_t i = 2000; i < n; ++i) nc[i] += 0.5;        // ... back to 6 in net: -0.5
+  IncrementParams inc;
+  DetectParams dp;
+  const DetectResult det = detect_events(t, g, nc, rho, inc, dp);
+  ASSERT_EQ(det.lag, 10u);
+  const ReleaseResult r = detect_releases(g, nc, rho, inc, dp, det, 2.0);
+  ASSERT_EQ(r.releases.size(), 2u);  // drops at 1000 and 2000 (the series ends before 3000)
+  EXPECT_EQ(r.releases[0].index_minus, 999u);
+  EXPECT_EQ(r.releases[0].index_plus, 1000u);
+  EXPECT_NEAR(r.releases[0].drho_EE, -19.98, 1e-9);
+  EXPECT_EQ(r.releases[0].type, 1);
+  EXPECT_EQ(r.releases[1].type, 2);
+  EXPECT_TRUE(r.releases[0].overlaps_event);  // both n_C steps are also n_C-jump events
+  EXPECT_EQ(r.n_without_event, 0u);
+  // the same drops with n_C flat: untyped
+  std::vector<double> flat(n);
+  for (std::size_t i = 0; i < n; ++i) flat[i] = 6.0 + 1e-3 * std::sin(0.7 * static_cast<double>(i));
+  const DetectResult det0 = detect_events(t, g, flat, rho, inc, dp);
+  const ReleaseResult r0 = detect_releases(g, flat, rho, inc, dp, det0, 2.0);
+  ASSERT_EQ(r0.releases.size(), 2u);
+  EXPECT_EQ(r0.n_untyped, 2u);
+  EXPECT_EQ(r0.n_without_event, 2u);
+  EXPECT_THROW(detect_releases(g, flat, rho, inc, dp, det0, -1.0), InputError);
+}

@@ -8,9 +8,11 @@
 #include <cstdio>
 
 #include "formats/catalog.h"
+#include "quakes/analysis/steady.h"
 #include "quakes/io/run.h"
 #include "test_util.h"
 
+using testutil::expect_one_line_error;
 using testutil::Json;
 using testutil::parse_json;
 using testutil::run;
@@ -95,4 +97,85 @@ TEST(RealRecord, DetectStatsSpectrumRegimeAndCatalogSucceed) {
     EXPECT_EQ(e.type == 1, e.dn_C > 0);
   }
   std::printf("tiny scene catalog: %zu events\n", cat.events.size());
+}
+
+TEST(RealRecord, SummaryAndRegimeCarryTheSteadyStateAndQuasiStaticFindings) {
+  TempDir dir;
+  const quakes::Run run_data = quakes::read_run(kRecord);
+  const auto r = run(kQuakes + " summary --json " + kRecord, dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const Json j = parse_json(r.out);
+  ASSERT_TRUE(j.has("steady")) << r.out;
+  ASSERT_TRUE(j.has("quasi_static")) << r.out;
+  ASSERT_EQ(j["steady"].kind, Json::kObject);
+  ASSERT_EQ(j["quasi_static"].kind, Json::kObject);
+  const Json& st = j["steady"];
+  EXPECT_EQ(st["steady"].kind, Json::kBool);
+  EXPECT_FALSE(st["reason"].str.empty());
+  // The same findings as the library on the record's shear series.
+  const quakes::SteadyResult want = quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE,
+                                                         run_data.shear_stress, quakes::SteadyParams{});
+  EXPECT_EQ(st["steady"].b, want.steady);
+  EXPECT_EQ(st["reason"].str, want.reason);
+  EXPECT_EQ(st["windows"].items.size(), want.blocks_nC.size());
+  EXPECT_EQ(st["final_window_short"].b, want.final_window_short);
+  EXPECT_NEAR(st["mean_nC"].num, want.final_nC.mean, 1e-9);
+  EXPECT_GT(st["se_nC"].num, 0.0);
+  // Strain 0.05 .. 0.5 holds enough batches of 0.05 for the MSER truncation, but is shorter
+  // than the final window of 1: not steady, steady_strain null.
+  EXPECT_NE(want.reason.find("MSER truncation after "), std::string::npos) << want.reason;
+  EXPECT_TRUE(want.final_window_short);
+  EXPECT_FALSE(st["steady"].b);
+  EXPECT_EQ(st["steady_strain"].kind, Json::kNull);
+  const Json& qs = j["quasi_static"];
+  EXPECT_EQ(qs["quasi_static"].kind, Json::kBool);
+  EXPECT_TRUE(qs["quasi_static"].b);  // max I < 1e-2 (checked in SummaryJsonIsSane)
+  EXPECT_EQ(qs["n_samples"].num, static_cast<double>(run_data.inertia_number.size()));
+  EXPECT_EQ(qs["n_above"].num, 0.0);
+  EXPECT_NEAR(qs["max_finite"].num, j["max_inertia_number"].num, 1e-15);
+  std::printf("tiny scene steady: %s; quasi-static: %s\n", st["reason"].str.c_str(), qs["reason"].str.c_str());
+
+  // Windows of 0.1 strain and a final window of 0.2, inside the record: the MSER truncation
+  // decides (steady.block sets only the reported windows).
+  const auto fine = run(kQuakes + " summary --json --steady.block=0.1 --steady.window=0.2 " + kRecord, dir);
+  ASSERT_EQ(fine.rc, 0) << fine.err;
+  const Json f = parse_json(fine.out);
+  quakes::SteadyParams p;
+  p.block = 0.1;
+  p.window = 0.2;
+  const quakes::SteadyResult fw =
+      quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE, run_data.shear_stress, p);
+  EXPECT_GE(fw.blocks_nC.size(), 4u);
+  EXPECT_EQ(f["steady"]["windows"].items.size(), fw.blocks_nC.size());
+  EXPECT_EQ(f["steady"]["steady"].b, fw.steady);
+  EXPECT_FALSE(f["steady"]["final_window_short"].b);
+  EXPECT_EQ(f["steady"]["reason"].str, fw.reason);
+  EXPECT_NE(fw.reason.find("MSER truncation after "), std::string::npos) << fw.reason;
+  EXPECT_EQ(f["parameters"]["steady"]["block"].num, 0.1);
+  EXPECT_EQ(f["parameters"]["steady"]["batch"].num, 0.05);
+  std::printf("tiny scene steady, windows of 0.1, final window 0.2: %s\n", fw.reason.c_str());
+
+  // Batches of 0.1: the CLI passes steady.batch on (fewer batches, as the reason says).
+  const auto wide = run(kQuakes + " summary --json --steady.window=0.2 --steady.batch=0.1 " + kRecord, dir);
+  ASSERT_EQ(wide.rc, 0) << wide.err;
+  const Json w = parse_json(wide.out);
+  quakes::SteadyParams pw;
+  pw.window = 0.2;
+  pw.batch = 0.1;
+  const quakes::SteadyResult ww =
+      quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE, run_data.shear_stress, pw);
+  EXPECT_EQ(w["steady"]["reason"].str, ww.reason);
+  EXPECT_EQ(w["steady"]["steady"].b, ww.steady);
+  EXPECT_NE(ww.reason.find("batches of 0.1 strain"), std::string::npos) << ww.reason;
+  EXPECT_EQ(w["parameters"]["steady"]["batch"].num, 0.1);
+
+  const auto g = run(kQuakes + " regime " + kRecord, dir);
+  ASSERT_EQ(g.rc, 0) << g.err;
+  const Json rg = parse_json(g.out);
+  ASSERT_TRUE(rg.has("quasi_static")) << g.out;
+  EXPECT_EQ(rg["quasi_static"].kind, Json::kBool);
+  EXPECT_TRUE(rg["quasi_static"].b);
+
+  expect_one_line_error(run(kQuakes + " summary --steady.block=0 " + kRecord, dir), 2, "steady.block");
+  expect_one_line_error(run(kQuakes + " summary --steady.batch=0 " + kRecord, dir), 2, "steady.batch must be > 0");
 }

@@ -12,6 +12,7 @@ RegimeInput packed() {
   in.cdf_ci_low = 0.30;
   in.cdf_ci_high = 0.40;
   in.mean_mu = 0.9;
+  in.strain_span = 1.0;  // rates below are quakes per unit strain = counts
   return in;
 }
 }  // namespace
@@ -74,4 +75,45 @@ TEST(Regime, NamesAndValidation) {
   bad = RegimeParams{};
   bad.quake_fraction = 0;
   EXPECT_THROW(classify_regime(packed(), bad), InputError);
+}
+
+TEST(Regime, QuakesMustRecurAtMinRate) {
+  RegimeParams p;
+  RegimeInput in = packed();
+  in.frac_below = 0.03;
+  in.n_type1 = 5;
+  in.strain_span = 5.0;  // 1 per unit strain: exactly min_rate
+  EXPECT_TRUE(classify_regime(in, p).quaking);
+  in.strain_span = 5.5;  // 0.91 per unit strain
+  const RegimeResult r = classify_regime(in, p);
+  EXPECT_FALSE(r.quaking);
+  EXPECT_EQ(r.regime, Regime::kFullFriction);
+  EXPECT_NE(r.reason.find("min_rate 1"), std::string::npos) << r.reason;
+  p.min_rate = 0.5;
+  EXPECT_TRUE(classify_regime(in, p).quaking);
+  p.min_rate = -1;
+  EXPECT_THROW(classify_regime(in, p), InputError);
+}
+
+TEST(Regime, TypedReleasesWithoutAnNcJumpCountAsQuakes) {
+  const RegimeParams p;
+  RegimeInput in = packed();
+  in.frac_below = 0.1;  // energy drops are frequent ...
+  in.n_type1 = 0;       // ... but no n_C jump passed the threshold
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kFullFriction);
+  in.n_release1 = 6;
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kTypeI);
+  in.n_release2 = 6;
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kMixed);
+  in.n_release1 = 0;
+  const RegimeResult r = classify_regime(in, p);
+  EXPECT_EQ(r.regime, Regime::kTypeII);
+  EXPECT_NE(r.reason.find("0 + 6 typed releases"), std::string::npos) << r.reason;
+  // an n_C-jump event and a release of the other type share the count
+  in.n_type1 = 2;
+  in.n_release2 = 2;
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kMixed);
+  RegimeParams bad;
+  bad.release_type_sigma = -1;
+  EXPECT_THROW(classify_regime(in, bad), InputError);
 }
