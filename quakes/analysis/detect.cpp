@@ -42,6 +42,18 @@ struct Run {
   int sign;
 };
 
+// Where a run's change lies: where all its increments overlap, [b, a + L], for a run shorter
+// than L; otherwise (a change slower than dt_q) their union, [a, b + L].
+void run_window(const Run& run, std::size_t L, std::size_t& lo, std::size_t& hi) {
+  if (run.b - run.a < L) {
+    lo = run.b;
+    hi = run.a + L;
+  } else {
+    lo = run.a;
+    hi = run.b + L;
+  }
+}
+
 }  // namespace
 
 DetectResult detect_events(std::span<const double> time, std::span<const double> strain,
@@ -95,13 +107,7 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
 
   for (const Run& run : runs) {
     std::size_t lo, hi;
-    if (run.b - run.a < L) {
-      lo = run.b;
-      hi = run.a + L;
-    } else {
-      lo = run.a;
-      hi = run.b + L;
-    }
+    run_window(run, L, lo, hi);
     // Best pair p < q in [lo, hi]: for each q, the p before it with the smallest s n_C(p)
     // (the latest one among equals, for the shortest pair).
     const double s = run.sign;
@@ -180,13 +186,7 @@ ReleaseResult detect_releases(std::span<const double> strain, std::span<const do
   }
   for (const Run& run : runs) {
     std::size_t lo, hi;
-    if (run.b - run.a < L) {
-      lo = run.b;
-      hi = run.a + L;
-    } else {
-      lo = run.a;
-      hi = run.b + L;
-    }
+    run_window(run, L, lo, hi);
     // Largest drop rho(p) - rho(q), p < q: for each q the highest rho before it (the latest
     // among equals, for the shortest bracket).
     std::size_t best_p = lo, best_q = lo + 1, cur_p = lo;
