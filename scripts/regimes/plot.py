@@ -21,8 +21,8 @@ MARK = {"full_friction": "s", "type_I_quaking": "^", "mixed": "D", "type_II_quak
 COLOUR = {0.671: "tab:blue", 0.622: "tab:red"}
 fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
 for phi in (0.671, 0.622):
-    # one row per Sl: the campaign's own (extra runs at a slower wall say so in "paper")
-    pts = sorted((r for r in rows if abs(float(r["phi"]) - phi) < 1e-6 and not r["paper"].startswith("(slower")),
+    # one row per Sl: the campaign's own (extra runs at another wall speed say so in "paper")
+    pts = sorted((r for r in rows if abs(float(r["phi"]) - phi) < 1e-6 and not r["paper"].startswith("(another wall speed")),
                  key=lambda r: float(r["Sl"]))
     sl = [float(r["Sl"]) for r in pts]
     for k, (key, err, label, log) in enumerate([("mean_nC", "mean_nC_err", "mean n_C", False),

@@ -30,6 +30,9 @@ PAPER = {
     (0.671, 10.0): "not stated (free slipping side of the Type-I band)",
     (0.622, 0.01): "Type-I quaking, C negative",
     (0.622, 0.1): "mixed (both types alternate)",
+    (0.622, 0.2): "not a point of the paper (between its mixed, near 0.1, and Type-II, near 1)",
+    (0.622, 0.3): "not a point of the paper (between its mixed, near 0.1, and Type-II, near 1)",
+    (0.622, 0.5): "not a point of the paper (between its mixed, near 0.1, and Type-II, near 1)",
     (0.622, 1.0): "Type-II quaking, n_C ~ 4, C > 0 side",
     (0.622, 10.0): "fully unjammed, CDF(0) = 0.5, C > 0",
     (0.622, 100.0): "fully unjammed, CDF(0) = 0.5, C > 0",
@@ -136,7 +139,7 @@ def main():
             "quasi_static_per_seed": " / ".join("yes" if s["quasi_static"]["quasi_static"] else "no" for s in ss),
             "wall_s_per_run": round(sum(r["wall"] or 0 for r in g) / len(g)),
             "paper": PAPER.get(key[:2], "") if abs(key[2] - PAPER_U.get(key[:2], key[2])) < 1e-12 else
-                     "(slower wall than the campaign's point)",
+                     "(another wall speed than the campaign's point)",
         })
     with open(os.path.join(out, "table.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
