@@ -43,7 +43,9 @@ ax[2].axhline(0, color="grey", lw=0.5)
 handles = [plt.Line2D([], [], ls="", marker=m, color="k", mfc="none", label=n) for n, m in MARK.items()]
 ax[0].legend(loc="lower left", fontsize=7)
 ax[2].legend(handles=handles, fontsize=7, loc="lower right")
-fig.suptitle("SH model, paper box, strain 3 (final strain 1 averaged), seeds combined; marker: regime of seed 1")
+fig.suptitle("SH model, paper box, strain 3 (final strain 1 averaged), seeds combined; marker: regime of seed 1\n"
+             "U = 1 cm/s, except phi 0.622 at Sl >= 1: 0.1 cm/s (the drop from Sl 0.5 to 1 is partly that change)",
+             fontsize=10)
 fig.tight_layout()
 out = os.path.join(d, "regimes.png")
 fig.savefig(out, dpi=110)

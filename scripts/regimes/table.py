@@ -147,7 +147,7 @@ def main():
         for r in rows:
             w.writerow(r)
     with open(os.path.join(out, "table.md"), "w") as f:
-        f.write("| phi | Sl | U (m/s) | regime (seed 1 / 2) | events I | events II | C | CDF(0) | "
+        f.write("| phi | Sl | U (m/s) | regime per seed | n_C-jump events I per seed | II per seed | C | CDF(0) | "
                 "frac < -0.1 | n_C | rho_EE (Pa) | steady from | median I (max frac > 1e-2) | paper |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
