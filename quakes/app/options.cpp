@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <sstream>
+#include <type_traits>
 
 #include "quakes/analysis/errors.h"
 
@@ -38,6 +39,15 @@ std::vector<double> parse_list(const std::string& text, const std::string& name)
   }
   if (v.empty()) throw InputError(name + " must list at least one number (got '" + text + "')");
   return v;
+}
+
+// An option bound to x, with x's current value as its default, shown as the text that reads
+// back exactly (exact_text for numbers, true/false for switches).
+template <class T>
+po::typed_value<T>* with_default(T& x) {
+  if constexpr (std::is_same_v<T, bool>) return po::value(&x)->default_value(x, x ? "true" : "false");
+  else if constexpr (std::is_floating_point_v<T>) return po::value(&x)->default_value(x, exact_text(x));
+  else return po::value(&x)->default_value(x);
 }
 
 }  // namespace
@@ -76,80 +86,80 @@ Options parse_command_line(int argc, char** argv) {
         "all", po::bool_switch(&o.all_events), "export every event that has snapshots on both sides");
 
   po::options_description inc("increments");
-  inc.add_options()("increments.dt_q", po::value(&o.inc.dt_q)->default_value(o.inc.dt_q, exact_text(o.inc.dt_q)),
+  inc.add_options()("increments.dt_q", with_default(o.inc.dt_q),
                     "increment interval, a strain step")(
-      "increments.min_lags", po::value(&o.inc.min_lags)->default_value(o.inc.min_lags),
+      "increments.min_lags", with_default(o.inc.min_lags),
       "refuse series shorter than this many intervals")(
-      "increments.drop_level", po::value(&o.inc.drop_level)->default_value(o.inc.drop_level, exact_text(o.inc.drop_level)),
+      "increments.drop_level", with_default(o.inc.drop_level),
       "level of drho_EE/mean(rho_EE) for frac_below")(
-      "increments.confidence", po::value(&o.inc.confidence)->default_value(o.inc.confidence, exact_text(o.inc.confidence)),
+      "increments.confidence", with_default(o.inc.confidence),
       "confidence of the interval of the CDF at 0");
   po::options_description det("detect");
-  det.add_options()("detect.threshold", po::value(&o.det.threshold)->default_value(o.det.threshold, exact_text(o.det.threshold)),
+  det.add_options()("detect.threshold", with_default(o.det.threshold),
                     "jump threshold in units of 1.4826 MAD(dn_C)")(
-      "detect.merge_gap", po::value(&o.det.merge_gap)->default_value(o.det.merge_gap, exact_text(o.det.merge_gap)),
+      "detect.merge_gap", with_default(o.det.merge_gap),
       "strain gap below which same-sign jumps are one event")(
-      "detect.min_jump", po::value(&o.det.min_jump)->default_value(o.det.min_jump, exact_text(o.det.min_jump)),
+      "detect.min_jump", with_default(o.det.min_jump),
       "absolute floor of the threshold on |dn_C - median| (0 = none)")(
-      "detect.pair_tolerance", po::value(&o.det.pair_tolerance)->default_value(o.det.pair_tolerance, exact_text(o.det.pair_tolerance)),
+      "detect.pair_tolerance", with_default(o.det.pair_tolerance),
       "t-/t+: shortest pair within this many noise scales of the largest rise")(
-      "detect.pair_min_share", po::value(&o.det.pair_min_share)->default_value(o.det.pair_min_share, exact_text(o.det.pair_min_share)),
+      "detect.pair_min_share", with_default(o.det.pair_min_share),
       "t-/t+: and rising at least this share of it")(
-      "detect.pair_window_cap", po::value(&o.det.pair_window_cap)->default_value(o.det.pair_window_cap),
+      "detect.pair_window_cap", with_default(o.det.pair_window_cap),
       "longest window (samples) searched for the shortest pair");
   po::options_description reg("regime");
-  reg.add_options()("regime.quake_fraction", po::value(&o.reg.quake_fraction)->default_value(o.reg.quake_fraction, exact_text(o.reg.quake_fraction)),
+  reg.add_options()("regime.quake_fraction", with_default(o.reg.quake_fraction),
                     "frac_below at or above which a run is quaking")(
-      "regime.min_events", po::value(&o.reg.min_events)->default_value(o.reg.min_events),
+      "regime.min_events", with_default(o.reg.min_events),
       "fewest quakes for a quaking run")(
-      "regime.min_rate", po::value(&o.reg.min_rate)->default_value(o.reg.min_rate, exact_text(o.reg.min_rate)),
+      "regime.min_rate", with_default(o.reg.min_rate),
       "fewest quakes per unit strain for a quaking run")(
-      "regime.type_fraction", po::value(&o.reg.type_fraction)->default_value(o.reg.type_fraction, exact_text(o.reg.type_fraction)),
+      "regime.type_fraction", with_default(o.reg.type_fraction),
       "share of one type for a pure Type-I/II label")(
-      "regime.mu_split", po::value(&o.reg.mu_split)->default_value(o.reg.mu_split, exact_text(o.reg.mu_split)),
+      "regime.mu_split", with_default(o.reg.mu_split),
       "mean mu between full friction (>=) and free slipping")(
       "regime.release_type_sigma",
-      po::value(&o.reg.release_type_sigma)->default_value(o.reg.release_type_sigma, exact_text(o.reg.release_type_sigma)),
+      with_default(o.reg.release_type_sigma),
       "net n_C change (noise scales of dn_C) that types an energy release without an n_C jump");
   po::options_description sty("steady state and quasi-static check");
-  sty.add_options()("steady.block", po::value(&o.steady.block)->default_value(o.steady.block, exact_text(o.steady.block)),
+  sty.add_options()("steady.block", with_default(o.steady.block),
                     "strain width of the reported windows (means and errors along the run)")(
-      "steady.batches", po::value(&o.steady.batches)->default_value(o.steady.batches),
+      "steady.batches", with_default(o.steady.batches),
       "batches per window for its batch-means error")(
-      "steady.batch", po::value(&o.steady.batch)->default_value(o.steady.batch, exact_text(o.steady.batch)),
+      "steady.batch", with_default(o.steady.batch),
       "strain width of the batch means the MSER truncation works on")(
-      "steady.window", po::value(&o.steady.window)->default_value(o.steady.window, exact_text(o.steady.window)),
+      "steady.window", with_default(o.steady.window),
       "strain of the final averaging window")(
       "steady.inertia_limit",
-      po::value(&o.steady.inertia_limit)->default_value(o.steady.inertia_limit, exact_text(o.steady.inertia_limit)),
+      with_default(o.steady.inertia_limit),
       "quasi-static bound on the inertia number")(
       "steady.inertia_fraction",
-      po::value(&o.steady.inertia_fraction)->default_value(o.steady.inertia_fraction, exact_text(o.steady.inertia_fraction)),
+      with_default(o.steady.inertia_fraction),
       "largest fraction of shear samples above inertia_limit for a quasi-static run");
   po::options_description spec("spectrum");
-  spec.add_options()("spectrum.segments", po::value(&o.spec.segments)->default_value(o.spec.segments),
+  spec.add_options()("spectrum.segments", with_default(o.spec.segments),
                      "Welch segments")(
-      "spectrum.overlap", po::value(&o.spec.overlap)->default_value(o.spec.overlap, exact_text(o.spec.overlap)), "segment overlap fraction")(
-      "spectrum.window", po::value(&o.spec.window)->default_value(o.spec.window), "hann | boxcar")(
-      "spectrum.detrend", po::value(&o.spec.detrend)->default_value(o.spec.detrend), "linear | constant | none");
+      "spectrum.overlap", with_default(o.spec.overlap), "segment overlap fraction")(
+      "spectrum.window", with_default(o.spec.window), "hann | boxcar")(
+      "spectrum.detrend", with_default(o.spec.detrend), "linear | constant | none");
   po::options_description st("stats");
-  st.add_options()("stats.p_precision", po::value(&o.stats.p_precision)->default_value(o.stats.p_precision, exact_text(o.stats.p_precision)),
+  st.add_options()("stats.p_precision", with_default(o.stats.p_precision),
                    "bootstrap p-value precision (0.25/eps^2 replicates); 0 skips")(
-      "stats.error_resamples", po::value(&o.stats.error_resamples)->default_value(o.stats.error_resamples),
+      "stats.error_resamples", with_default(o.stats.error_resamples),
       "bootstrap resamples for the error of alpha; 0 skips")(
-      "stats.seed", po::value(&o.stats.seed)->default_value(o.stats.seed), "bootstrap seed")(
-      "stats.min_samples", po::value(&o.stats.min_samples)->default_value(o.stats.min_samples),
+      "stats.seed", with_default(o.stats.seed), "bootstrap seed")(
+      "stats.min_samples", with_default(o.stats.min_samples),
       "fewest positive values for a fit")(
-      "stats.xmin_method", po::value(&o.stats.xmin_method)->default_value(o.stats.xmin_method),
+      "stats.xmin_method", with_default(o.stats.xmin_method),
       "linear | stratified")(
-      "stats.xmin", po::value(&o.stats.xmin)->default_value(o.stats.xmin, exact_text(o.stats.xmin)),
+      "stats.xmin", with_default(o.stats.xmin),
       "fixed x_min of the power-law fits; 0 = chosen by the KS distance")(
       "stats.finite_size_correction",
-      po::value(&o.stats.finite_size_correction)->default_value(o.stats.finite_size_correction, "false"),
+      with_default(o.stats.finite_size_correction),
       "plfit's finite-size correction")(
-      "stats.llr_significance", po::value(&o.stats.llr_significance)->default_value(o.stats.llr_significance, exact_text(o.stats.llr_significance)),
+      "stats.llr_significance", with_default(o.stats.llr_significance),
       "Vuong p below which a preference is reported")(
-      "stats.mc_energy", po::value(&o.stats.mc_energy)->default_value(o.stats.mc_energy, exact_text(o.stats.mc_energy)),
+      "stats.mc_energy", with_default(o.stats.mc_energy),
       "energy of completeness for the b-value (J, or Pa without volume); 0 = fitted x_min")(
       "stats.sweep", po::value(&sweep)->default_value("3,4,5,6,8,10"), "detection thresholds of the sweep");
 

@@ -135,37 +135,44 @@ TEST(RealRecord, SummaryAndRegimeCarryTheSteadyStateAndQuasiStaticFindings) {
   EXPECT_NEAR(qs["max_finite"].num, j["max_inertia_number"].num, 1e-15);
   std::printf("tiny scene steady: %s; quasi-static: %s\n", st["reason"].str.c_str(), qs["reason"].str.c_str());
 
+  // The CLI with some steady.* options against the library with the same parameters.
+  struct Both {
+    Json cli;
+    quakes::SteadyResult lib;
+  };
+  auto both = [&](const std::string& options, const quakes::SteadyParams& p) {
+    const auto r = run(kQuakes + " summary --json " + options + " " + kRecord, dir);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    Both b{parse_json(r.out), quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE,
+                                                   run_data.shear_stress, p)};
+    EXPECT_EQ(b.cli["steady"]["reason"].str, b.lib.reason);
+    EXPECT_EQ(b.cli["steady"]["steady"].b, b.lib.steady);
+    return b;
+  };
+
   // Windows of 0.1 strain and a final window of 0.2, inside the record: the MSER truncation
   // decides (steady.block sets only the reported windows).
-  const auto fine = run(kQuakes + " summary --json --steady.block=0.1 --steady.window=0.2 " + kRecord, dir);
-  ASSERT_EQ(fine.rc, 0) << fine.err;
-  const Json f = parse_json(fine.out);
   quakes::SteadyParams p;
   p.block = 0.1;
   p.window = 0.2;
-  const quakes::SteadyResult fw =
-      quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE, run_data.shear_stress, p);
+  const Both fine = both("--steady.block=0.1 --steady.window=0.2", p);
+  const Json& f = fine.cli;
+  const quakes::SteadyResult& fw = fine.lib;
   EXPECT_GE(fw.blocks_nC.size(), 4u);
   EXPECT_EQ(f["steady"]["windows"].items.size(), fw.blocks_nC.size());
-  EXPECT_EQ(f["steady"]["steady"].b, fw.steady);
   EXPECT_FALSE(f["steady"]["final_window_short"].b);
-  EXPECT_EQ(f["steady"]["reason"].str, fw.reason);
   EXPECT_NE(fw.reason.find("MSER truncation after "), std::string::npos) << fw.reason;
   EXPECT_EQ(f["parameters"]["steady"]["block"].num, 0.1);
   EXPECT_EQ(f["parameters"]["steady"]["batch"].num, 0.05);
   std::printf("tiny scene steady, windows of 0.1, final window 0.2: %s\n", fw.reason.c_str());
 
   // Batches of 0.1: the CLI passes steady.batch on (fewer batches, as the reason says).
-  const auto wide = run(kQuakes + " summary --json --steady.window=0.2 --steady.batch=0.1 " + kRecord, dir);
-  ASSERT_EQ(wide.rc, 0) << wide.err;
-  const Json w = parse_json(wide.out);
   quakes::SteadyParams pw;
   pw.window = 0.2;
   pw.batch = 0.1;
-  const quakes::SteadyResult ww =
-      quakes::steady_state(run_data.strain, run_data.n_C, run_data.rho_EE, run_data.shear_stress, pw);
-  EXPECT_EQ(w["steady"]["reason"].str, ww.reason);
-  EXPECT_EQ(w["steady"]["steady"].b, ww.steady);
+  const Both wide = both("--steady.window=0.2 --steady.batch=0.1", pw);
+  const Json& w = wide.cli;
+  const quakes::SteadyResult& ww = wide.lib;
   EXPECT_NE(ww.reason.find("batches of 0.1 strain"), std::string::npos) << ww.reason;
   EXPECT_EQ(w["parameters"]["steady"]["batch"].num, 0.1);
 
