@@ -76,8 +76,12 @@ class Engine {
   double max_overlap_ratio;
   std::int64_t step_count = 0;
   double time = 0;
-  // OpenMP threads of the force loop; results are bit-reproducible for a given count.
+  // Threads of the force passes; records are bit-identical for every count.
   int n_threads = 1;
+  // Which force kernel steps the system: the production kernel, or the reference kernel
+  // (simulator/forces.h, one pair at a time) that tests and benchmarks compare it against.
+  enum class Kernel { fast, reference };
+  Kernel kernel = Kernel::fast;
 
  protected:
   void check_step(bool tallied);
