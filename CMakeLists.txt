@@ -7,10 +7,21 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# -O3 without -ffast-math: the force loop must stay IEEE-exact so that runs are
-# bit-reproducible and restart-equivalent.
+# Floating point. -O3 without -ffast-math: every operation stays IEEE-754 (correctly rounded,
+# in program order), so runs are bit-reproducible and restart-equivalent. -ffp-contract=off: no
+# fused multiply-adds either, so a build for a CPU with FMA gives the same bits as the portable
+# one. -fno-math-errno (sqrt never sets errno) and -fno-trapping-math (no code looks at
+# floating-point exception flags, so both arms of a select may be evaluated) let GCC vectorise
+# the branch-free force kernel; neither changes a computed value.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno -fno-trapping-math)
+# Instruction set: portable x86-64 by default; SHEARSIM_ARCH=native (this CPU), x86-64-v3
+# (AVX2) or x86-64-v4 (AVX-512) lets GCC use wider vectors. Same results either way.
+set(SHEARSIM_ARCH "" CACHE STRING "-march value for the build (empty: the compiler's default)")
+if(SHEARSIM_ARCH)
+  add_compile_options(-march=${SHEARSIM_ARCH})
+endif()
+find_package(Threads REQUIRED)
 
 # A missing dependency stops configuration naming the Debian package that provides it.
 macro(require_pkg found name debpkg)

@@ -5,3 +5,10 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(bench_paper PRIVATE OpenMP::OpenMP_CXX)
 endif()
 set_target_properties(bench_paper PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# What the bench prints about its own build, so that a pasted output is self-describing.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_build_type)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bench_build_type}} ${OpenMP_CXX_FLAGS}" _bench_flags)
+target_compile_definitions(bench_paper PRIVATE
+  BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  BENCH_CXX_FLAGS="${_bench_flags}")

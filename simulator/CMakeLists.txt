@@ -1,5 +1,7 @@
 add_library(simcore STATIC
   engine.cpp
+  kernel/fast_forces.cpp
+  parallel/pool.cpp
   neighbour/verlet_list.cpp
   protocol/scene.cpp
   protocol/protocol.cpp
@@ -9,7 +11,7 @@ add_library(simcore STATIC
   app/accuracy.cpp
   start_file.cpp)
 target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options)
+target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options Threads::Threads)
 target_compile_definitions(simcore PUBLIC SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(simcore PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(simcore code_version)

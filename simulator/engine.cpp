@@ -7,6 +7,7 @@
 
 #include "simulator/contact/scenes.h"
 #include "simulator/integrate/velocity_verlet.h"
+#include "simulator/kernel/fast_forces.h"
 #include "simulator/text.h"
 
 namespace sim {
@@ -14,6 +15,7 @@ namespace sim {
 namespace {
 
 std::string fmt(double v) { return num(v); }
+
 
 template <class Law>
 class EngineImpl final : public Engine {
@@ -25,23 +27,43 @@ class EngineImpl final : public Engine {
   void setup_forces() override {
     sync_wall_velocities(p, walls);
     list.build(p, box);
-    compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, m_s_sum, &m_scratch, n_threads);
-    check_step(true);
+    if (kernel == Kernel::reference) {
+      compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+      check_finite();
+    } else {
+      fast_forces<true, false>(p, list, m_table, 0.0, &m_s_sum, nullptr, tally);
+    }
+    check_bounds(true);
   }
 
   void step(bool do_tally, ContactSink* sink) override {
-    first_half(p, dt);
-    move_walls(p, walls, dt);
-    if (list.needs_rebuild(p)) list.build(p, box);
+    if (kernel == Kernel::reference) {
+      first_half(p, dt);
+      move_walls(p, walls, dt);
+      if (list.needs_rebuild(p)) list.build(p, box);
+      if (do_tally)
+        compute_forces<true>(m_law, p, list, dt, tally, sink, m_s_sum, &m_scratch, n_threads);
+      else
+        compute_forces<false>(m_law, p, list, dt, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+      ++step_count;
+      time += dt;
+      check_finite();
+      check_bounds(do_tally);
+      second_half(p, dt);
+      audit_powers();
+      return;
+    }
+    WorkerPool& pool = this->pool();
+    pool.begin_step();
+    const bool rebuilt = drift_and_update_list(pool);
     if (do_tally)
-      compute_forces<true>(m_law, p, list, dt, tally, sink, m_s_sum, &m_scratch, n_threads);
+      fast_forces<true, true>(p, list, m_table, dt, &m_s_sum, sink, tally);
     else
-      compute_forces<false>(m_law, p, list, dt, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+      fast_forces<false, true>(p, list, m_table, dt, nullptr, nullptr, tally);
     ++step_count;
     time += dt;
-    check_step(do_tally);
-    second_half(p, dt);
-    audit_powers();
+    check_bounds(do_tally);
+    pool.end_step(!rebuilt && !do_tally);
   }
 
   void collect_contacts(ContactSink& sink, StepTally& t) override {
@@ -49,12 +71,115 @@ class EngineImpl final : public Engine {
     Particles copy = p;
     VerletList l = list;
     std::vector<double> s_sum;
-    compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum, &m_scratch, n_threads);
+    if (kernel == Kernel::reference) {
+      compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum, &m_scratch, n_threads);
+      return;
+    }
+    PairTable table;
+    fast_forces<true, false>(copy, l, table, 0.0, &s_sum, &sink, t);
   }
 
  private:
+  // First half-kick and drift of the mobile spheres, wall motion, and the list rebuilt when
+  // some sphere moved more than skin/2 since the last build. Returns whether it was rebuilt.
+  bool drift_and_update_list(WorkerPool& pool) {
+    const std::vector<Vec3>& x0 = list.x_at_build();
+    const bool never_built = x0.size() != p.size();
+    const std::size_t n_mob = p.n_mobile;
+    if (never_built) {
+      first_half(p, dt);
+      move_walls(p, walls, dt);
+      list.build(p, box);
+      return true;
+    }
+    const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
+    const ThreadPlan& plan = this->plan(nt);
+    m_moved.assign(nt, 0.0);
+    const double h = 0.5 * dt;
+    pool.run_per_thread([&](std::size_t th) {
+      double moved = 0;
+      for (std::size_t a = plan.mobile_begin[th]; a < plan.mobile_begin[th + 1]; ++a) {
+        p.v[a] += (h * p.inv_mass[a]) * p.f[a];
+        p.x[a] += dt * p.v[a];
+        p.w[a] += (h * p.inv_inertia[a]) * p.t[a];
+        moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
+      }
+      m_moved[th] = moved;
+    });
+    move_walls(p, walls, dt);
+    double moved = 0;
+    for (double m : m_moved) moved = std::max(moved, m);
+    for (std::size_t a = n_mob; a < p.size(); ++a) moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
+    if (moved > 0.25 * list.skin() * list.skin()) {
+      list.build(p, box);
+      return true;
+    }
+    return false;
+  }
+
+  // The production kernel (kernel/fast_forces.h) on pp and l: the pair pass, the sphere pass
+  // (with kKick the second half-kick and the audit), the statistics into t, and the contacts
+  // into sink. Throws NumericalError on a non-finite force.
+  template <bool kTally, bool kKick>
+  void fast_forces(Particles& pp, VerletList& l, PairTable& table, double dt_history, std::vector<double>* s_sum,
+                   ContactSink* sink, StepTally& t) {
+    if (table.built_from != l.n_builds() || table.n_pairs != l.n_pairs()) table.build(l, pp);
+    WorkerPool& pool = this->pool();
+    const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
+    const ThreadPlan& plan = &table == &m_table ? this->plan(nt) : m_spare_plan;
+    if (&table != &m_table) m_spare_plan.build(pp, l, table, nt);
+    pool.run_per_thread([&](std::size_t th) {
+      const std::size_t k0 = l.m_begin[plan.mobile_begin[th]], k1 = l.m_begin[plan.mobile_begin[th + 1]];
+      pair_pass<kTally>(m_law, pp, l, table, dt_history, k0, k1);
+    });
+    if constexpr (Law::has_history) l.m_xi.swap(table.xi_next);
+    const std::size_t n = pp.size();
+    m_blocks.resize((n + kSphereBlock - 1) / kSphereBlock);
+    if constexpr (kTally) s_sum->resize(n);
+    double* s_out = kTally ? s_sum->data() : nullptr;
+    pool.run_per_thread([&](std::size_t th) {
+      for (std::size_t b : plan.blocks[th])
+        gather<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
+                              m_blocks[b]);
+    });
+    BlockSums sum;
+    for (const BlockSums& b : m_blocks) add_block(sum, b);
+    t = StepTally{};
+    t.e_friction = sum.e_friction;
+    t.n_clamped = sum.n_clamped;
+    t.max_sqrt_dr = sum.max_sqrt_dr;
+    t.max_overlap_ratio = sum.max_ratio;
+    t.worst_i = sum.worst_i;
+    t.worst_j = sum.worst_j;
+    if constexpr (kTally) {
+      t.n_contacts = sum.n_contacts;
+      t.n_wall_contacts = sum.n_wall_contacts;
+      t.n_sliding = sum.n_sliding;
+      t.sum_e_n = sum.sum_e_n;
+      t.sum_e_t = sum.sum_e_t;
+      t.sum_mu = sum.sum_mu;
+    }
+    if constexpr (kKick) {
+      t.e_damping = -sum.p_damp * dt;
+      t.e_tangential = -sum.p_tang * dt;
+    }
+    if (!sum.finite) throw_non_finite(sum.first_bad);
+    if (sink) collect_sink(m_law, l, table, *sink);
+  }
+
+  // The thread plan of the engine's own table, remade with the table or the thread count.
+  const ThreadPlan& plan(std::size_t nt) {
+    if (m_table.built_from != list.n_builds() || m_table.n_pairs != list.n_pairs()) m_table.build(list, p);
+    if (m_plan.n_threads != nt || m_plan.built_from != m_table.built_from) m_plan.build(p, list, m_table, nt);
+    return m_plan;
+  }
+
   Law m_law;
   ForceScratch m_scratch;
+  PairTable m_table;
+  ThreadPlan m_plan, m_spare_plan;
+  std::vector<BlockSums> m_blocks;
+  std::vector<double> m_moved;
 };
 
 }  // namespace
@@ -135,16 +260,32 @@ double Engine::particle_stability_margin(std::size_t* worst) const {
   return best;
 }
 
-void Engine::check_step(bool tallied) {
+WorkerPool& Engine::pool() {
+  const int nt = std::max(1, n_threads);
+  if (!m_pool || m_pool->n_threads() != nt || m_pool_spin_us != spin_us) {
+    m_pool = std::make_unique<WorkerPool>(nt, spin_us);
+    m_pool_spin_us = spin_us;
+  }
+  m_pool->set_adaptive(adaptive_threads);
+  return *m_pool;
+}
+
+void Engine::throw_non_finite(std::size_t bad) const {
+  throw NumericalError("non-finite force or torque on sphere id " + std::to_string(p.id[bad]) + " (index " +
+                       std::to_string(bad) + ") at step " + std::to_string(step_count) + ", position (" +
+                       fmt(p.x[bad].x()) + ", " + fmt(p.x[bad].y()) + ", " + fmt(p.x[bad].z()) + ") m");
+}
+
+void Engine::check_finite() const {
   double sum = 0;
   for (std::size_t i = 0; i < p.n_mobile; ++i) sum += p.f[i].squaredNorm() + p.t[i].squaredNorm();
-  if (!std::isfinite(sum)) {
-    std::size_t bad = 0;
-    while (bad < p.n_mobile && std::isfinite(p.f[bad].squaredNorm() + p.t[bad].squaredNorm())) ++bad;
-    throw NumericalError("non-finite force or torque on sphere id " + std::to_string(p.id[bad]) + " (index " +
-                         std::to_string(bad) + ") at step " + std::to_string(step_count) + ", position (" +
-                         fmt(p.x[bad].x()) + ", " + fmt(p.x[bad].y()) + ", " + fmt(p.x[bad].z()) + ") m");
-  }
+  if (std::isfinite(sum)) return;
+  std::size_t bad = 0;
+  while (bad < p.n_mobile && std::isfinite(p.f[bad].squaredNorm() + p.t[bad].squaredNorm())) ++bad;
+  throw_non_finite(bad);
+}
+
+void Engine::check_bounds(bool tallied) {
   if (tally.max_overlap_ratio > max_overlap_ratio)
     throw NumericalError("overlap bound passed at step " + std::to_string(step_count) + ": spheres id " +
                          std::to_string(p.id[tally.worst_i]) + " and id " + std::to_string(p.id[tally.worst_j]) +

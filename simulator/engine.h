@@ -24,6 +24,7 @@
 
 #include "simulator/forces.h"
 #include "simulator/neighbour/verlet_list.h"
+#include "simulator/parallel/pool.h"
 #include "simulator/state.h"
 
 namespace sim {
@@ -78,18 +79,32 @@ class Engine {
   double time = 0;
   // Threads of the force passes; records are bit-identical for every count.
   int n_threads = 1;
+  // How long a waiting thread spins before it sleeps (us), and whether the engine may run a
+  // step on one thread when that is faster (another process holds a core): parallel/pool.h.
+  double spin_us = 50.0;
+  bool adaptive_threads = true;
+  // Steps run on all threads and on the calling thread alone (production kernel).
+  std::int64_t steps_parallel() const { return m_pool ? m_pool->steps_parallel() : 0; }
+  std::int64_t steps_serial() const { return m_pool ? m_pool->steps_serial() : 0; }
   // Which force kernel steps the system: the production kernel, or the reference kernel
   // (simulator/forces.h, one pair at a time) that tests and benchmarks compare it against.
   enum class Kernel { fast, reference };
   Kernel kernel = Kernel::fast;
 
  protected:
-  void check_step(bool tallied);
+  // Stops on a non-finite force (reference kernel; the production kernel checks in its pass).
+  void check_finite() const;
+  [[noreturn]] void throw_non_finite(std::size_t sphere) const;
+  // Stops on a passed overlap bound or stability limit (network limit on tallied steps).
+  void check_bounds(bool tallied);
+  WorkerPool& pool();
   // Energy removed this step by damping and by tangential forces (into tally).
   void audit_powers();
   std::vector<double> m_s_sum;  // per-sphere sum of sqrt(delta R_ij), tally steps
 
  private:
+  std::unique_ptr<WorkerPool> m_pool;
+  double m_pool_spin_us = 0;
   double m_m_pair = 0;
   double m_bound_sqrt_dr = 0;
 };

@@ -162,7 +162,7 @@ AccuracyOptions parse_accuracy_options(int argc, const char* const* argv, bool* 
       "dt", po::value<std::string>(&dts)->default_value(dts), "time steps [s; comma-separated, > 0]; the smallest is the reference")(
       "samples", po::value<int>(&o.samples)->default_value(o.samples), "samples per run [1; >= 20]")(
       "batches", po::value<int>(&o.batches)->default_value(o.batches), "blocks of the batch-means error [1; >= 2]")(
-      "threads", po::value<int>(&o.threads)->default_value(o.threads), "OpenMP threads [1; >= 1]")(
+      "threads", po::value<int>(&o.threads)->default_value(o.threads), "threads of the force passes [1; >= 1]")(
       "csv", po::value<std::string>(&o.csv), "write the table as CSV here")(
       "plot", po::value<std::string>(&o.plot), "write a PNG of error against wall time here (python3-matplotlib)");
   po::variables_map vm;

@@ -61,7 +61,8 @@ struct Config {
   std::int32_t bottom_type = 3;          // atom type of the bottom-wall spheres in the start file
   std::int32_t top_type = 4;             // atom type of the top-wall spheres in the start file
   // [run]
-  std::int32_t threads = 1;              // OpenMP threads of the force loop
+  std::int32_t threads = 1;              // threads of the force passes (records identical for any count)
+  double spin_us = 50;                   // us a waiting thread spins before it sleeps
 
   // Derived (filled by validate()).
   double z0 = 0;         // m

@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
                  static_cast<long long>(s.neighbour_builds), s.energy_residual, s.integration_residual,
                  s.tangential_other, s.config.output.c_str(),
                  s.config.checkpoint.c_str());
+    if (s.config.threads > 1 && s.steps_all_threads + s.steps_one_thread > 0)
+      std::fprintf(stderr, "shearsim: %d threads; %.1f %% of the last stage's steps ran on one thread (faster then: "
+                   "another process held a core)\n", s.config.threads,
+                   100.0 * static_cast<double>(s.steps_one_thread) /
+                       static_cast<double>(s.steps_all_threads + s.steps_one_thread));
     if (s.shear_samples > 0) {
       // The quasi-static check (Tsai et al.: I << 1e-2); the same bound and 1 % as quakes' defaults.
       const double frac = s.shear_samples_fast / s.shear_samples;

@@ -114,6 +114,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     from_checkpoint(ck, p, box, walls);
     engine = make_engine(std::move(p), box, walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact);
     engine->n_threads = c.threads;
+    engine->spin_us = c.spin_us;
     restore_engine(*engine, ck);
     rng.set_state(ck.rng_state);
     rs.segment = ck.stage;
@@ -132,6 +133,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
                          c.contact);
     engine->n_threads = c.threads;
+    engine->spin_us = c.spin_us;
     engine->setup_forces();
     std::unique_ptr<formats::RecordWriter> w;
     if (c.sample_every > 0 || c.snapshot_every > 0)
@@ -169,6 +171,8 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   summary.strain = rs.strain - strain0;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.neighbour_builds = engine->list.n_builds();
+  summary.steps_one_thread = engine->steps_serial();
+  summary.steps_all_threads = engine->steps_parallel();
   summary.shear_seconds = rs.shear_seconds;
   summary.shear_strain = rs.shear_strain;
   summary.config = c;

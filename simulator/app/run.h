@@ -18,6 +18,9 @@ struct RunSummary {
   double integration_residual = 0;  // closed balance (integration error alone)
   double tangential_other = 0;      // J, see formats::kObservables
   std::int64_t neighbour_builds = 0;
+  // Steps of the last stage's engine on all threads and on one (run.threads > 1: the engine
+  // falls back to one thread while that is faster, e.g. when another process holds a core).
+  std::int64_t steps_all_threads = 0, steps_one_thread = 0;
   double shear_samples = 0;       // shear-stage samples of the whole run (resumes included)
   double shear_samples_fast = 0;  // of which with I > kQuasiStaticInertia (or P <= 0)
   Config config;

@@ -38,6 +38,20 @@ struct ContactLaw {
     r.f_n = f_n;
     if constexpr (Tangential::active) tangential.update(g, xi, dt, r);
   }
+
+  // The normal part of evaluate() on plain doubles and without branches, for the vectorised
+  // kernel: returns F_N and sets the elastic part and whether the clamp acted.
+  double normal_lanes(double sqrt_dr, double delta, double ddelta_dt, double& f_el, bool& clamped) const {
+    f_el = normal.force(sqrt_dr, delta);
+    double f_n = f_el;
+    clamped = false;
+    if constexpr (Damping::active) {
+      f_n += damping.force(sqrt_dr, ddelta_dt);
+      clamped = damping.limit_damping() & (f_n < 0.0);
+      f_n = clamped ? 0.0 : f_n;
+    }
+    return f_n;
+  }
 };
 
 }  // namespace sim::contact

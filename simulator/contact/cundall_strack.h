@@ -1,7 +1,7 @@
 // simulator/contact/cundall_strack.h -- Cundall-Strack tangential spring with a friction cap.
 //
 // History xi (m) per contact, zero when the contact forms. One step, in the order of LAMMPS
-// pair gran/hertz/history (SPEC section 2):
+// pair gran/hertz/history (docs/model.md):
 //   1. xi += v_T dt                           accumulate the slip displacement
 //   2. xi -= (xi . n) n                       project onto the current tangent plane (no rescale)
 //   3. F_T = -sqrt(delta R_ij) K_T xi         trial force (N), K_T in Pa
@@ -53,6 +53,43 @@ class CundallStrack {
     }
     r.f_t = f_t;
   }
+  // The same step on plain doubles and without branches, for the vectorised kernel
+  // (simulator/kernel/fast_forces.h): the cap becomes a factor that is exactly 1 where it is
+  // not reached, and it is tested on squares, |F_T|^2 > (mu |F_N|)^2. xi is updated in place.
+  template <bool kPowerOne>
+  void update_lanes(double nx, double ny, double nz, double sqrt_dr, double f_n_abs, double vtx, double vty,
+                    double vtz, double dt, double& xix, double& xiy, double& xiz, double& ftx, double& fty,
+                    double& ftz, double& mu_out, bool& capped_out, double& e_friction) const {
+    xix += vtx * dt;
+    xiy += vty * dt;
+    xiz += vtz * dt;
+    const double xn = xix * nx + xiy * ny + xiz * nz;
+    xix -= xn * nx;
+    xiy -= xn * ny;
+    xiz -= xn * nz;
+    const double k = m_k_t * sqrt_dr;
+    ftx = -k * xix;
+    fty = -k * xiy;
+    ftz = -k * xiz;
+    const double mu = m_friction.template mu_lanes<kPowerOne>(std::sqrt(vtx * vtx + vty * vty + vtz * vtz));
+    const double cap = mu * f_n_abs;
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const bool capped = ft2 > cap * cap;
+    const double ft_mag = std::sqrt(ft2);
+    const double xi_mag = std::sqrt(xix * xix + xiy * xiy + xiz * xiz);
+    const double q = cap / (ft_mag > 0 ? ft_mag : 1.0);
+    const double scale = capped ? q : 1.0;
+    e_friction = capped ? cap * (1.0 - scale) * xi_mag : 0.0;
+    xix *= scale;
+    xiy *= scale;
+    xiz *= scale;
+    ftx *= scale;
+    fty *= scale;
+    ftz *= scale;
+    mu_out = mu;
+    capped_out = capped;
+  }
+  double energy(double sqrt_dr, double xi_sq) const { return 0.5 * m_k_t * sqrt_dr * xi_sq; }
   double energy(const Geometry& g, const Vec3& xi) const { return 0.5 * m_k_t * g.sqrt_dr * xi.squaredNorm(); }
 
  private:

@@ -4,7 +4,7 @@
 //   CoulombFriction:  mu = mu0                                  (CH model)
 //   StribeckFriction: mu = mu(0)                 for v <= Vc    (SH model)
 //                     mu = mu(0) (v / Vc)^-alpha for v >  Vc
-// v = |v_T| of the current step (m/s). Sl = (l gdot / Vc)^alpha with l = d (SPEC section 2;
+// v = |v_T| of the current step (m/s). Sl = (l gdot / Vc)^alpha with l = d (docs/model.md;
 // paper Fig. 1a and section II). alpha = 1 takes a division instead of pow().
 #pragma once
 
@@ -18,6 +18,9 @@ struct NoFriction {
   static constexpr bool active = false;
   static constexpr const char* name = "frictionless";
   double mu(double) const { return 0.0; }
+  template <bool kPowerOne>
+  double mu_lanes(double) const { return 0.0; }
+  bool power_one() const { return true; }
 };
 
 class CoulombFriction {
@@ -29,6 +32,9 @@ class CoulombFriction {
       throw std::invalid_argument("contact.mu0 must be > 0 for the Coulomb model (got " + std::to_string(mu0) + ")");
   }
   double mu(double /*slip_speed*/) const { return m_mu0; }
+  template <bool kPowerOne>
+  double mu_lanes(double) const { return m_mu0; }
+  bool power_one() const { return true; }
 
  private:
   double m_mu0;
@@ -39,7 +45,7 @@ class StribeckFriction {
   static constexpr bool active = true;
   static constexpr const char* name = "stribeck";
   StribeckFriction(double mu0, double v_c, double alpha)
-      : m_mu0(mu0), m_v_c(v_c), m_inv_v_c(1.0 / v_c), m_alpha(alpha), m_alpha_one(alpha == 1.0) {
+      : m_mu0(mu0), m_v_c(v_c), m_alpha(alpha), m_alpha_one(alpha == 1.0) {
     if (!(mu0 > 0) || !std::isfinite(mu0))
       throw std::invalid_argument("contact.mu0 (mu(0)) must be > 0 (got " + std::to_string(mu0) + ")");
     if (!(v_c > 0) || !std::isfinite(v_c))
@@ -47,16 +53,22 @@ class StribeckFriction {
     if (!(alpha > 0) || !std::isfinite(alpha))
       throw std::invalid_argument("contact.alpha must be > 0 (got " + std::to_string(alpha) + ")");
   }
-  double mu(double v) const {
-    if (v <= m_v_c) return m_mu0;
-    // alpha is run-constant, so this branch is always predicted the same way.
-    if (m_alpha_one) return m_mu0 * m_v_c / v;
-    return m_mu0 * std::pow(v * m_inv_v_c, -m_alpha);
+  // Branch-free in v (a select and one division), so that the vectorised kernel keeps its
+  // lanes: for v <= Vc the quotient is Vc / Vc = 1 exactly and mu = mu(0) bit for bit.
+  double mu(double v) const { return m_alpha_one ? mu_lanes<true>(v) : mu_lanes<false>(v); }
+  // The vectorised kernel picks the form once per pass (power_one()), so that its loop holds
+  // no call to pow() when alpha = 1.
+  template <bool kPowerOne>
+  double mu_lanes(double v) const {
+    const double v_eff = v > m_v_c ? v : m_v_c;
+    if constexpr (kPowerOne) return m_mu0 * (m_v_c / v_eff);
+    return m_mu0 * std::pow(v_eff / m_v_c, -m_alpha);
   }
+  bool power_one() const { return m_alpha_one; }
   double v_c() const { return m_v_c; }
 
  private:
-  double m_mu0, m_v_c, m_inv_v_c, m_alpha;
+  double m_mu0, m_v_c, m_alpha;
   bool m_alpha_one;
 };
 

@@ -20,8 +20,11 @@ class HertzNormal {
     if (!(k_n > 0)) throw std::invalid_argument("contact.k_n must be > 0 Pa (got " + std::to_string(k_n) + ")");
   }
   double k_n() const { return m_k_n; }
-  double force(const Geometry& g) const { return m_k_n * g.sqrt_dr * g.delta; }
-  double energy(const Geometry& g) const { return m_k_n * g.sqrt_dr * g.delta * g.delta / 2.5; }
+  // sqrt_dr = sqrt(delta R_ij) (m), delta (m): the forms the vectorised kernel calls.
+  double force(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta; }
+  double energy(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta * delta / 2.5; }
+  double force(const Geometry& g) const { return force(g.sqrt_dr, g.delta); }
+  double energy(const Geometry& g) const { return energy(g.sqrt_dr, g.delta); }
   double stiffness(double sqrt_dr) const { return 1.5 * m_k_n * sqrt_dr; }
 
  private:

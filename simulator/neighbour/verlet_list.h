@@ -36,6 +36,8 @@ class VerletList {
   std::vector<Vec3> m_shift;
   std::vector<Vec3> m_xi;  // tangential history of each pair (zero while not touching); empty if not kept
   bool keeps_history() const { return m_keep_history; }
+  // Positions at the last build (empty before the first).
+  const std::vector<Vec3>& x_at_build() const { return m_x_at_build; }
 
   // Replaces all histories by the given touching pairs (for restart); throws if a pair is
   // not in the list.

@@ -70,6 +70,9 @@ std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& c
   from_checkpoint(ck, p, box, w);
   auto n = make_engine(std::move(p), box, w, e.dt, e.list.skin(), e.max_overlap_ratio, cp);
   n->n_threads = e.n_threads;
+  n->kernel = e.kernel;
+  n->spin_us = e.spin_us;
+  n->adaptive_threads = e.adaptive_threads;
   restore_engine(*n, ck);
   n->walls = e.walls;
   n->tally = e.tally;

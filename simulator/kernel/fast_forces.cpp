@@ -1,0 +1,113 @@
+#include "simulator/kernel/fast_forces.h"
+
+#include <cstdint>
+
+namespace sim {
+
+namespace {
+double* align64(double* p) {
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<double*>((a + 63) & ~static_cast<std::uintptr_t>(63));
+}
+}  // namespace
+
+PairTable& PairTable::operator=(const PairTable& o) {
+  if (this == &o) return *this;
+  built_from = o.built_from;
+  n_pairs = o.n_pairs;
+  i = o.i;
+  j = o.j;
+  sx = o.sx;
+  sy = o.sy;
+  r_sum = o.r_sum;
+  r_eff = o.r_eff;
+  r_i = o.r_i;
+  r_j = o.r_j;
+  r_min = o.r_min;
+  j_begin = o.j_begin;
+  j_pairs = o.j_pairs;
+  xi_next = o.xi_next;
+  rec_storage = o.rec_storage;
+  rec = o.rec ? rec_storage.data() + (o.rec - o.rec_storage.data()) : nullptr;
+  out = o.out;
+  stride = o.stride;
+  return *this;
+}
+
+void PairTable::build(const VerletList& list, const Particles& p) {
+  const std::size_t n = p.size();
+  n_pairs = list.n_pairs();
+  i.resize(n_pairs);
+  j.assign(list.m_j.begin(), list.m_j.end());
+  sx.resize(n_pairs);
+  sy.resize(n_pairs);
+  r_sum.resize(n_pairs);
+  r_eff.resize(n_pairs);
+  r_i.resize(n_pairs);
+  r_j.resize(n_pairs);
+  r_min.resize(n_pairs);
+  for (std::size_t a = 0; a + 1 < list.m_begin.size(); ++a)
+    for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
+      i[k] = static_cast<std::uint32_t>(a);
+      const double ri = p.radius[a], rj = p.radius[j[k]];
+      sx[k] = list.m_shift[k].x();
+      sy[k] = list.m_shift[k].y();
+      r_sum[k] = ri + rj;
+      r_eff[k] = ri * rj / (ri + rj);  // as the reference kernel's r_eff = R_i R_j / (R_i + R_j)
+      r_i[k] = ri;
+      r_j[k] = rj;
+      r_min[k] = std::min(ri, rj);
+    }
+  // incidence of the second spheres, by a counting sort that keeps pair order
+  j_begin.assign(n + 1, 0);
+  for (std::size_t k = 0; k < n_pairs; ++k) ++j_begin[j[k] + 1];
+  for (std::size_t a = 0; a < n; ++a) j_begin[a + 1] += j_begin[a];
+  j_pairs.resize(n_pairs);
+  std::vector<std::uint32_t> fill(j_begin.begin(), j_begin.end() - 1);
+  for (std::size_t k = 0; k < n_pairs; ++k) j_pairs[fill[j[k]]++] = static_cast<std::uint32_t>(k);
+  xi_next.resize(list.keeps_history() ? n_pairs : 0);
+  stride = n_pairs;
+  out.assign(static_cast<std::size_t>(kRows) * stride, 0.0);
+  rec_storage.assign(kFields * n_pairs + 8, 0.0);
+  rec = align64(rec_storage.data());
+  built_from = list.n_builds();
+}
+
+}  // namespace sim
+
+namespace sim {
+
+void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t nt) {
+  n_threads = nt;
+  built_from = pt.built_from;
+  const std::size_t n = p.size(), n_mob = p.n_mobile;
+  const std::size_t n_blocks = (n + kSphereBlock - 1) / kSphereBlock;
+  const std::size_t n_mob_blocks = (n_mob + kSphereBlock - 1) / kSphereBlock;
+  // work of each block of mobile spheres
+  std::vector<double> cost(n_mob_blocks, 0.0);
+  double total = 0;
+  for (std::size_t a = 0; a < n_mob; ++a) {
+    const double c = 2.0 * (list.m_begin[a + 1] - list.m_begin[a]) + (pt.j_begin[a + 1] - pt.j_begin[a]) + 1.0;
+    cost[a / kSphereBlock] += c;
+    total += c;
+  }
+  mobile_begin.assign(nt + 1, n_mob);
+  mobile_begin[0] = 0;
+  blocks.assign(nt, {});
+  double acc = 0;
+  std::size_t t = 0;
+  for (std::size_t b = 0; b < n_mob_blocks; ++b) {
+    // move to the next thread once this one has its share
+    while (t + 1 < nt && acc >= total * static_cast<double>(t + 1) / static_cast<double>(nt)) {
+      ++t;
+      mobile_begin[t] = b * kSphereBlock;
+    }
+    blocks[t].push_back(b);
+    acc += cost[b];
+  }
+  for (std::size_t u = t + 1; u < nt; ++u) mobile_begin[u] = n_mob;
+  const std::size_t first_top = n_mob + p.n_bottom;
+  for (std::size_t b = n_mob_blocks; b < n_blocks; ++b) blocks[b * kSphereBlock < first_top ? 0 : nt - 1].push_back(b);
+}
+
+}  // namespace sim

@@ -1,0 +1,342 @@
+// simulator/kernel/fast_forces.h -- the production force kernel: a pass over pairs, then a
+// pass over spheres.
+//
+// Pair pass (pair_pass). For every listed pair k, with no branches so that GCC vectorises
+// it: separation from the positions and the pair's periodic shift, the contact test on
+// squares (r^2 < (R_i + R_j)^2), one sqrt and one division (1/r) for the normal, the contact
+// law's normal and tangential parts in their branch-free forms (contact_law.h,
+// cundall_strack.h), and the results written to the pair's own slots of PairTable::out.
+// A pair that does not touch writes zeros and resets its history. Nothing is summed here, so
+// the pass is a pure map: any split of the pairs between threads gives the same bits.
+//
+// Sphere pass (gather). Each sphere adds up its own pairs in a fixed order: first those where
+// it is the second sphere j (in increasing i), then those where it is the first sphere i (in
+// increasing j), the same order as the reference kernel's scatter; then, in the same loop, the
+// second half-kick of velocity Verlet, the energy audit's powers at the full-step velocities,
+// the per-step statistics and the finite check. Per-sphere sums over pairs that do not touch
+// add exact zeros, so they do not depend on the skin either. Sums over spheres are kept per
+// fixed block of kSphereBlock spheres and combined in block order: they depend on the sphere
+// count only, never on the thread count, the skin or the list.
+//
+// The reference kernel (simulator/forces.h) does the same physics one pair at a time; the
+// tests compare the two.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "simulator/forces.h"
+#include "simulator/neighbour/verlet_list.h"
+#include "simulator/state.h"
+
+namespace sim {
+
+// Per-pair constants (rebuilt with the list) and per-pair results (rewritten every step).
+struct PairTable {
+  std::int64_t built_from = -1;  // VerletList::n_builds() of the list this table was made from
+  std::size_t n_pairs = 0;
+  std::vector<std::uint32_t> i, j;                    // the pair's spheres (i mobile, i < j)
+  std::vector<double> sx, sy;                          // periodic shift of r_i - r_j (z: none)
+  std::vector<double> r_sum, r_eff, r_i, r_j, r_min;  // R_i + R_j, R_ij, R_i, R_j, min(R_i, R_j)
+  // The pairs in which sphere a is the second sphere: j_pairs[j_begin[a] .. j_begin[a+1]),
+  // in increasing i (so in increasing pair index).
+  std::vector<std::uint32_t> j_begin, j_pairs;
+  std::vector<Vec3> xi_next;  // the histories the pair pass writes (then swapped into the list)
+  std::vector<double> rec_storage;
+
+  // Results. What the sphere pass reads for every pair, in both of its spheres' sums, is one
+  // 64-byte record per pair (one cache line): the unit normal from j to i, F_N on i along n
+  // (damping included), its damping part, and F_T on i (N).
+  enum Field { kNx, kNy, kNz, kFn, kFd, kFtx, kFty, kFtz, kFields };
+  double* rec = nullptr;  // n_pairs records of kFields doubles, 64-byte aligned
+  // What only the first sphere's sums read (statistics and checks), as rows of n_pairs:
+  enum Row {
+    kSqrtDr,     // sqrt(delta R_ij), m; > 0 exactly when the pair touches
+    kRatio,      // delta / min(R_i, R_j)
+    kEFriction,  // energy dissipated by sliding this step, J
+    kFlags,      // 1 when the Coulomb cap acted, + 2 when limit_damping clamped F_N
+    kMu,         // friction coefficient used (statistics steps only)
+    kDelta,      // overlap, m (statistics steps only)
+    kRows
+  };
+  std::vector<double> out;
+  std::size_t stride = 0;
+  double* row(int r) { return out.data() + static_cast<std::size_t>(r) * stride; }
+  const double* row(int r) const { return out.data() + static_cast<std::size_t>(r) * stride; }
+  PairTable() = default;
+  PairTable(const PairTable& o) { *this = o; }
+  PairTable& operator=(const PairTable& o);
+
+  // Rebuilds the constants and the incidence from the list (after every list build).
+  void build(const VerletList& list, const Particles& p);
+};
+
+// Sums of one block of spheres.
+struct BlockSums {
+  double p_damp = 0, p_tang = 0;  // W: damping and tangential power at full-step velocities
+  double e_friction = 0;
+  double sum_e_n = 0, sum_e_t = 0, sum_mu = 0;
+  double max_sqrt_dr = 0, max_ratio = 0;
+  std::uint32_t worst_i = 0, worst_j = 0;
+  std::int64_t n_clamped = 0, n_contacts = 0, n_wall_contacts = 0, n_sliding = 0;
+  bool finite = true;
+  std::uint32_t first_bad = 0;  // first sphere with a non-finite force or torque
+};
+
+inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in the sphere pass
+
+// Which spheres, pairs and blocks each thread does. Thread t owns the mobile spheres
+// [mobile_begin[t], mobile_begin[t+1]) (cut at block boundaries so that the work of the pair
+// and sphere passes, 2 per own pair + 1 per incident pair, is about equal), their drift, the
+// pairs (i, j) with i among them, and the blocks of spheres that hold them; the bottom wall's
+// blocks go to thread 0 and the top wall's to the last. With spheres numbered along z (start
+// files are), a thread's pairs and spheres then mostly stay in its own core's cache. The plan
+// never changes results: sums are per block, whoever does the block.
+struct ThreadPlan {
+  std::size_t n_threads = 0;
+  std::int64_t built_from = -1;  // PairTable::built_from it was made for
+  std::vector<std::size_t> mobile_begin;
+  std::vector<std::vector<std::size_t>> blocks;
+  void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
+};
+
+// The pair pass over pairs [k0, k1). dt_history: dt in a step, 0 for the set-up evaluation.
+// The new histories go to pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
+template <bool kTally, bool kPowerOne, class Law>
+void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
+               std::size_t k1) {
+  const double* __restrict x = p.x.data()->data();
+  const double* __restrict v = p.v.data()->data();
+  const double* __restrict w = p.w.data()->data();
+  const std::uint32_t* __restrict pi = pt.i.data();
+  const std::uint32_t* __restrict pj = pt.j.data();
+  const double* __restrict sx = pt.sx.data();
+  const double* __restrict sy = pt.sy.data();
+  const double* __restrict r_sum = pt.r_sum.data();
+  const double* __restrict r_eff = pt.r_eff.data();
+  const double* __restrict r_i = pt.r_i.data();
+  const double* __restrict r_j = pt.r_j.data();
+  const double* __restrict r_min = pt.r_min.data();
+  // Histories are read from the list and written to pt.xi_next (the caller swaps the two):
+  // reading and writing the same interleaved array would keep GCC from vectorising.
+  const double* __restrict xi = Law::has_history ? list.m_xi.data()->data() : nullptr;
+  double* __restrict xi_out = Law::has_history ? pt.xi_next.data()->data() : nullptr;
+  double* __restrict rec = pt.rec;
+  double* __restrict o_sq = pt.row(PairTable::kSqrtDr);
+  double* __restrict o_ratio = pt.row(PairTable::kRatio);
+  double* __restrict o_ef = pt.row(PairTable::kEFriction);
+  double* __restrict o_flags = pt.row(PairTable::kFlags);
+  double* __restrict o_mu = pt.row(PairTable::kMu);
+  double* __restrict o_delta = pt.row(PairTable::kDelta);
+  // Every pair reads the spheres and writes only its own slots: no dependence between pairs.
+#pragma GCC ivdep
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::int32_t a = 3 * static_cast<std::int32_t>(pi[k]), b = 3 * static_cast<std::int32_t>(pj[k]);
+    const double dx = x[a] - x[b] + sx[k];
+    const double dy = x[a + 1] - x[b + 1] + sy[k];
+    const double dz = x[a + 2] - x[b + 2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double rs = r_sum[k];
+    // written as "not apart" so that a non-finite position counts as touching and its NaN
+    // reaches the sphere pass's finite check, as in the reference kernel
+    const bool touch = !(rsq >= rs * rs);
+    const double r = std::sqrt(rsq);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+    const double delta = touch ? rs - r : 0.0;
+    const double sqrt_dr = std::sqrt(delta * r_eff[k]);
+    const double vrx = v[a] - v[b], vry = v[a + 1] - v[b + 1], vrz = v[a + 2] - v[b + 2];
+    const double ddelta_dt = -(vrx * nx + vry * ny + vrz * nz);
+    double f_el;
+    bool clamped;
+    const double f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);
+    double ftx = 0, fty = 0, ftz = 0, mu = 0, e_fric = 0;
+    bool capped = false;
+    if constexpr (Law::has_history) {
+      // v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n
+      const double ri = r_i[k], rj = r_j[k];
+      const double ox = ri * w[a] + rj * w[b], oy = ri * w[a + 1] + rj * w[b + 1], oz = ri * w[a + 2] + rj * w[b + 2];
+      const double vcx = vrx - (oy * nz - oz * ny);
+      const double vcy = vry - (oz * nx - ox * nz);
+      const double vcz = vrz - (ox * ny - oy * nx);
+      const double vcn = vcx * nx + vcy * ny + vcz * nz;
+      const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny, vtz = vcz - vcn * nz;
+      double xix = xi[3 * k], xiy = xi[3 * k + 1], xiz = xi[3 * k + 2];
+      law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, std::abs(f_n), vtx, vty, vtz, dt_history, xix, xiy, xiz, ftx, fty,
+                                  ftz, mu, capped, e_fric);
+      xi_out[3 * k] = touch ? xix : 0.0;
+      xi_out[3 * k + 1] = touch ? xiy : 0.0;
+      xi_out[3 * k + 2] = touch ? xiz : 0.0;
+    }
+    double* __restrict rk = rec + PairTable::kFields * k;
+    rk[PairTable::kNx] = touch ? nx : 0.0;
+    rk[PairTable::kNy] = touch ? ny : 0.0;
+    rk[PairTable::kNz] = touch ? nz : 0.0;
+    rk[PairTable::kFn] = touch ? f_n : 0.0;
+    rk[PairTable::kFd] = touch ? f_n - f_el : 0.0;
+    rk[PairTable::kFtx] = touch ? ftx : 0.0;
+    rk[PairTable::kFty] = touch ? fty : 0.0;
+    rk[PairTable::kFtz] = touch ? ftz : 0.0;
+    o_sq[k] = sqrt_dr;
+    o_ratio[k] = delta / r_min[k];
+    o_ef[k] = touch ? e_fric : 0.0;
+    o_flags[k] = (touch & capped ? 1.0 : 0.0) + (touch & clamped ? 2.0 : 0.0);
+    if constexpr (kTally) {
+      o_mu[k] = touch ? mu : 0.0;
+      o_delta[k] = delta;
+    }
+  }
+}
+
+template <bool kTally, class Law>
+void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
+               std::size_t k1) {
+  if (law.tangential.friction().power_one())
+    pair_loop<kTally, true>(law, p, list, pt, dt_history, k0, k1);
+  else
+    pair_loop<kTally, false>(law, p, list, pt, dt_history, k0, k1);
+}
+
+// The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:
+// they are the wall loads), with kKick the second half-kick and the audit powers, and the
+// block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij).
+template <bool kKick, bool kTally, class Law>
+void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
+            std::size_t a1, double* s_sum, BlockSums& out) {
+  BlockSums s{};
+  const double* rec = pt.rec;
+  const double* sq = pt.row(PairTable::kSqrtDr);
+  const double* ratio = pt.row(PairTable::kRatio);
+  const double* ef = pt.row(PairTable::kEFriction);
+  const double* flags = pt.row(PairTable::kFlags);
+  const double* mu = pt.row(PairTable::kMu);
+  const double* dl = pt.row(PairTable::kDelta);
+  const Vec3* xi = Law::has_history ? list.m_xi.data() : nullptr;
+  const double h = 0.5 * dt;
+  const std::size_t n_mob = p.n_mobile;
+  for (std::size_t a = a0; a < a1; ++a) {
+    const double ra = p.radius[a];
+    // pairs (i, a), i < a: the forces on a are the opposites of those on i
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero(), fdv = Vec3::Zero(), ftv = Vec3::Zero();
+    double ssum = 0;
+    for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
+      const std::uint32_t k = pt.j_pairs[u];
+      const double* r = rec + PairTable::kFields * k;
+      const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
+      const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
+      f -= r[PairTable::kFn] * n + ft;
+      fdv -= r[PairTable::kFd] * n;
+      if constexpr (Law::has_history) {
+        t += ra * (-n.cross(ft));
+        ftv -= ft;
+      }
+      if constexpr (kTally) ssum += sq[k];
+    }
+    if (a < n_mob) {
+      // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
+      Vec3 fo = Vec3::Zero(), to = Vec3::Zero(), fdo = Vec3::Zero(), fto = Vec3::Zero();
+      for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
+        const double* r = rec + PairTable::kFields * k;
+        const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
+        const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
+        fo += r[PairTable::kFn] * n + ft;
+        fdo += r[PairTable::kFd] * n;
+        if constexpr (Law::has_history) {
+          to += ra * (-n.cross(ft));
+          fto += ft;
+        }
+        s.e_friction += ef[k];
+        s.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
+        s.max_sqrt_dr = std::max(s.max_sqrt_dr, sq[k]);
+        if (ratio[k] > s.max_ratio) {
+          s.max_ratio = ratio[k];
+          s.worst_i = static_cast<std::uint32_t>(a);
+          s.worst_j = pt.j[k];
+        }
+        if constexpr (kTally) {
+          ssum += sq[k];
+          if (sq[k] > 0.0) {
+            ++s.n_contacts;
+            s.n_wall_contacts += (pt.j[k] >= n_mob);
+            s.n_sliding += static_cast<std::int64_t>(flags[k]) & 1;
+            s.sum_e_n += law.normal.energy(sq[k], dl[k]);
+            s.sum_mu += mu[k];
+            if constexpr (Law::has_history) s.sum_e_t += law.tangential.energy(sq[k], xi[k].squaredNorm());
+          }
+        }
+      }
+      f += fo;
+      t += to;
+      fdv += fdo;
+      ftv += fto;
+    }
+    const double size2 = f.squaredNorm() + t.squaredNorm();
+    const bool ok = std::isfinite(size2);
+    if (!ok && s.finite) {
+      s.finite = false;
+      s.first_bad = static_cast<std::uint32_t>(a);
+    }
+    p.f[a] = f;
+    p.t[a] = t;
+    p.f_damp[a] = fdv;
+    p.f_tang[a] = ftv;
+    if constexpr (kTally) s_sum[a] = ssum;
+    if constexpr (kKick) {
+      if (a < n_mob && ok) {
+        p.v[a] += (h * p.inv_mass[a]) * f;
+        p.w[a] += (h * p.inv_inertia[a]) * t;
+      }
+      s.p_damp += fdv.dot(p.v[a]);
+      s.p_tang += ftv.dot(p.v[a]) + t.dot(p.w[a]);
+    }
+  }
+  out = s;
+}
+
+// Block sums combined in block order.
+inline void add_block(BlockSums& into, const BlockSums& b) {
+  into.p_damp += b.p_damp;
+  into.p_tang += b.p_tang;
+  into.e_friction += b.e_friction;
+  into.sum_e_n += b.sum_e_n;
+  into.sum_e_t += b.sum_e_t;
+  into.sum_mu += b.sum_mu;
+  into.max_sqrt_dr = std::max(into.max_sqrt_dr, b.max_sqrt_dr);
+  if (b.max_ratio > into.max_ratio) {
+    into.max_ratio = b.max_ratio;
+    into.worst_i = b.worst_i;
+    into.worst_j = b.worst_j;
+  }
+  into.n_clamped += b.n_clamped;
+  into.n_contacts += b.n_contacts;
+  into.n_wall_contacts += b.n_wall_contacts;
+  into.n_sliding += b.n_sliding;
+  if (!b.finite && into.finite) {
+    into.finite = false;
+    into.first_bad = b.first_bad;
+  }
+}
+
+// Every touching pair into the sink, in pair order (snapshot steps; after a kTally pass).
+template <class Law>
+void collect_sink(const Law& law, const VerletList& list, const PairTable& pt, ContactSink& sink) {
+  for (std::size_t k = 0; k < pt.n_pairs; ++k) {
+    const double sq = pt.row(PairTable::kSqrtDr)[k], delta = pt.row(PairTable::kDelta)[k];
+    if (!(sq > 0.0)) continue;
+    const double* r = pt.rec + PairTable::kFields * k;
+    sink.i.push_back(pt.i[k]);
+    sink.j.push_back(pt.j[k]);
+    sink.delta.push_back(delta);
+    sink.f_n.push_back(r[PairTable::kFn]);
+    sink.e_n.push_back(law.normal.energy(sq, delta));
+    sink.sliding.push_back((static_cast<int>(pt.row(PairTable::kFlags)[k]) & 1) != 0);
+    sink.f_t.push_back(r[PairTable::kFtx]);
+    sink.f_t.push_back(r[PairTable::kFty]);
+    sink.f_t.push_back(r[PairTable::kFtz]);
+    for (int c = 0; c < 3; ++c) sink.xi.push_back(Law::has_history ? list.m_xi[k][c] : 0.0);
+  }
+}
+
+}  // namespace sim

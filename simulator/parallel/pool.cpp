@@ -1,0 +1,175 @@
+#include "simulator/parallel/pool.h"
+
+#include <chrono>
+
+namespace sim {
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Spins until pred() holds or spin_us have passed; returns pred().
+template <class Pred>
+bool spin_until(Pred pred, double spin_us) {
+  if (spin_us <= 0) return pred();
+  const double t_end = now_seconds() + 1e-6 * spin_us;
+  for (unsigned it = 1;; ++it) {
+    if (pred()) return true;
+    if ((it & 63) == 0 && now_seconds() > t_end) return pred();
+    cpu_relax();
+  }
+}
+
+}  // namespace
+
+WorkerPool::WorkerPool(int n_threads, double spin_us) : m_n_threads(n_threads < 1 ? 1 : n_threads), m_spin_us(spin_us) {
+  if (m_n_threads > 32) m_n_threads = 32;  // the claim mask of per-thread passes
+  for (int k = 1; k < m_n_threads; ++k) m_workers.emplace_back([this, k] { worker_loop(static_cast<std::size_t>(k)); });
+}
+
+WorkerPool::~WorkerPool() {
+  m_stop.store(true, std::memory_order_release);
+  m_pass_seq.fetch_add(1, std::memory_order_acq_rel);
+  m_pass_seq.notify_all();
+  for (auto& t : m_workers) t.join();
+}
+
+void WorkerPool::worker_loop(std::size_t index) {
+  std::uint32_t seen = m_pass_seq.load(std::memory_order_acquire);
+  for (;;) {
+    auto changed = [&] { return m_pass_seq.load(std::memory_order_acquire) != seen; };
+    if (!spin_until(changed, m_spin_us))
+      while (!changed()) m_pass_seq.wait(seen, std::memory_order_acquire);
+    if (m_stop.load(std::memory_order_acquire)) return;
+    seen = m_pass_seq.load(std::memory_order_acquire);
+    if (!m_per_thread.load(std::memory_order_acquire)) {
+      take_tasks(seen);
+    } else if (claim_part(seen, index)) {
+      (*m_task.load(std::memory_order_relaxed))(index);
+      if (m_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<std::size_t>(m_n_threads))
+        m_done.notify_all();
+    }
+  }
+}
+
+bool WorkerPool::claim_part(std::uint32_t pass, std::size_t t) {
+  std::uint64_t v = m_claimed.load(std::memory_order_acquire);
+  const std::uint64_t bit = std::uint64_t{1} << t;
+  for (;;) {
+    if (static_cast<std::uint32_t>(v >> 32) != pass || (v & bit)) return false;
+    if (m_claimed.compare_exchange_weak(v, v | bit, std::memory_order_acq_rel, std::memory_order_acquire)) return true;
+  }
+}
+
+void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
+  const auto nt = static_cast<std::size_t>(m_n_threads);
+  if (m_workers.empty() || m_serial_step) {
+    for (std::size_t t = 0; t < nt; ++t) part(t);
+    return;
+  }
+  const std::uint32_t pass = m_pass_seq.load(std::memory_order_relaxed) + 1;
+  m_task.store(&part, std::memory_order_relaxed);
+  m_done.store(0, std::memory_order_relaxed);
+  m_per_thread.store(true, std::memory_order_relaxed);
+  m_claimed.store(static_cast<std::uint64_t>(pass) << 32, std::memory_order_release);
+  m_pass_seq.store(pass, std::memory_order_release);
+  m_pass_seq.notify_all();
+  std::size_t mine = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (claim_part(pass, t)) {
+      part(t);
+      ++mine;
+    }
+  const std::size_t all = nt;
+  m_done.fetch_add(mine, std::memory_order_acq_rel);
+  auto all_done = [&] { return m_done.load(std::memory_order_acquire) == all; };
+  if (!spin_until(all_done, m_spin_us))
+    for (std::size_t d = m_done.load(std::memory_order_acquire); d != all; d = m_done.load(std::memory_order_acquire))
+      m_done.wait(d, std::memory_order_acquire);
+}
+
+void WorkerPool::take_tasks(std::uint32_t pass) {
+  std::uint64_t v = m_work.load(std::memory_order_acquire);
+  for (;;) {
+    if (static_cast<std::uint32_t>(v >> 32) != pass) return;  // a later pass has begun
+    const std::uint64_t t = v & 0xffffffffu;
+    if (t >= m_n_tasks.load(std::memory_order_relaxed)) return;
+    if (!m_work.compare_exchange_weak(v, v + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+    (*m_task.load(std::memory_order_relaxed))(static_cast<std::size_t>(t));
+    if (m_done.fetch_add(1, std::memory_order_acq_rel) + 1 == m_n_tasks.load(std::memory_order_relaxed))
+      m_done.notify_all();
+    v = m_work.load(std::memory_order_acquire);
+  }
+}
+
+void WorkerPool::run(std::size_t n_tasks, const std::function<void(std::size_t)>& task) {
+  if (m_workers.empty() || m_serial_step || n_tasks <= 1) {
+    for (std::size_t t = 0; t < n_tasks; ++t) task(t);
+    return;
+  }
+  const std::uint32_t pass = m_pass_seq.load(std::memory_order_relaxed) + 1;
+  m_task.store(&task, std::memory_order_relaxed);
+  m_n_tasks.store(n_tasks, std::memory_order_relaxed);
+  m_done.store(0, std::memory_order_relaxed);
+  m_per_thread.store(false, std::memory_order_relaxed);
+  m_work.store(static_cast<std::uint64_t>(pass) << 32, std::memory_order_release);
+  m_pass_seq.store(pass, std::memory_order_release);
+  m_pass_seq.notify_all();
+  take_tasks(pass);
+  auto all_done = [&] { return m_done.load(std::memory_order_acquire) == n_tasks; };
+  if (!spin_until(all_done, m_spin_us))
+    for (std::size_t d = m_done.load(std::memory_order_acquire); d != n_tasks; d = m_done.load(std::memory_order_acquire))
+      m_done.wait(d, std::memory_order_acquire);
+}
+
+void WorkerPool::begin_step() {
+  if (m_workers.empty()) {
+    m_serial_step = true;
+    return;
+  }
+  const std::int64_t phase = m_step % kPeriod;
+  if (!m_adaptive)
+    m_serial_step = false;
+  else if (phase < kProbe)
+    m_serial_step = true;
+  else if (phase < 2 * kProbe)
+    m_serial_step = false;
+  else
+    m_serial_step = m_prefer_serial;
+  m_step_start = now_seconds();
+}
+
+void WorkerPool::end_step(bool plain) {
+  const double dt = now_seconds() - m_step_start;
+  const std::int64_t phase = m_step % kPeriod;
+  if (m_adaptive && plain && phase < 2 * kProbe) {
+    if (m_serial_step) {
+      m_time_serial += dt;
+      ++m_count_serial;
+    } else {
+      m_time_parallel += dt;
+      ++m_count_parallel;
+    }
+  }
+  if (phase == 2 * kProbe - 1) {
+    if (m_count_serial > 0 && m_count_parallel > 0)
+      m_prefer_serial = m_time_serial / static_cast<double>(m_count_serial) <
+                        m_time_parallel / static_cast<double>(m_count_parallel);
+    m_time_serial = m_time_parallel = 0;
+    m_count_serial = m_count_parallel = 0;
+  }
+  (m_serial_step ? m_steps_serial : m_steps_parallel)++;
+  ++m_step;
+}
+
+}  // namespace sim

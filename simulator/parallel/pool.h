@@ -1,0 +1,92 @@
+// simulator/parallel/pool.h -- the threads of the force passes.
+//
+// A pass is a list of tasks (fixed ranges of pairs or spheres). The calling thread and the
+// pool's workers take tasks from a shared counter until none are left, so whichever thread is
+// free does the next one. Every task writes its own outputs and its own partial sums, which
+// the caller combines in task order: results never depend on how many threads ran or which
+// thread took which task.
+//
+// Waiting. A worker with nothing to do spins for `spin_us` microseconds (the gap between two
+// passes of one step is shorter than that), then sleeps in the kernel (futex) until the next
+// pass; spin_us = 0 sleeps at once. A spinning barrier never waits unboundedly for a thread
+// that the operating system has descheduled, because it sleeps after spin_us.
+//
+// Contention. When another process holds a core, a worker can be descheduled for a whole
+// time slice (milliseconds) in the middle of a task, and the step waits for it. The engine
+// therefore brackets each step with begin_step / end_step and the pool times the steps: at the
+// start of every period of kPeriod steps it runs kProbe steps on the calling thread alone and
+// kProbe steps with all threads, and for the rest of the period keeps whichever had the
+// smaller mean time per step (only steps the engine calls plain count: no list build, no
+// statistics). Since results do not depend on the thread count, switching costs nothing in
+// reproducibility.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace sim {
+
+class WorkerPool {
+ public:
+  // n_threads >= 1 counts the calling thread. spin_us: see above.
+  explicit WorkerPool(int n_threads, double spin_us = 50.0);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int n_threads() const { return m_n_threads; }
+  // Runs task(t) for every t in [0, n_tasks) and returns when all are done.
+  void run(std::size_t n_tasks, const std::function<void(std::size_t)>& task);
+  // Runs part(t) for every thread t in [0, n_threads): part t on thread t (0 is the caller),
+  // so that successive passes over the same data stay in the same core's cache. A part whose
+  // thread has not started it when the caller is done with its own is done by the caller.
+  void run_per_thread(const std::function<void(std::size_t)>& part);
+
+  // A step's passes use all threads or the calling thread alone, as chosen at begin_step.
+  void begin_step();
+  void end_step(bool plain);
+  // Steps run with all threads and with the calling thread alone.
+  std::int64_t steps_parallel() const { return m_steps_parallel; }
+  std::int64_t steps_serial() const { return m_steps_serial; }
+  // Turns the contention probe off (always all threads), e.g. to measure raw scaling.
+  void set_adaptive(bool on) { m_adaptive = on; }
+
+  static constexpr std::int64_t kPeriod = 2048;
+  static constexpr std::int64_t kProbe = 64;
+
+ private:
+  void worker_loop(std::size_t index);
+  void take_tasks(std::uint32_t pass);
+  // Claims part t of the per-thread pass `pass` (false: already claimed, or a later pass).
+  bool claim_part(std::uint32_t pass, std::size_t t);
+
+  int m_n_threads;
+  double m_spin_us;
+  bool m_adaptive = true;
+  std::vector<std::thread> m_workers;
+  // The current pass: m_work holds (pass number << 32) | next task, so that a thread still
+  // holding an earlier pass number can never take a task of this one.
+  std::atomic<const std::function<void(std::size_t)>*> m_task{nullptr};
+  std::atomic<std::size_t> m_n_tasks{0};
+  std::atomic<std::uint64_t> m_work{0};
+  std::atomic<std::size_t> m_done{0};
+  std::atomic<std::uint32_t> m_pass_seq{0};  // what sleeping workers wait on
+  // Per-thread passes: (pass number << 32) | bit mask of the parts claimed.
+  std::atomic<bool> m_per_thread{false};
+  std::atomic<std::uint64_t> m_claimed{0};
+  std::atomic<bool> m_stop{false};
+  // adaptive choice between all threads and the calling thread alone
+  bool m_serial_step = false;  // this step runs on the calling thread alone
+  std::int64_t m_step = 0;     // steps begun
+  std::int64_t m_steps_parallel = 0, m_steps_serial = 0;
+  double m_time_parallel = 0, m_time_serial = 0;  // seconds of plain probe steps, this period
+  std::int64_t m_count_parallel = 0, m_count_serial = 0;
+  bool m_prefer_serial = false;
+  double m_step_start = 0;
+};
+
+}  // namespace sim
