@@ -115,6 +115,20 @@ Scene generate_scene(const Config& c, Rng& rng) {
                                   " is too dense for random placement (sphere " + std::to_string(step + 1) + " of " +
                                   std::to_string(n) + " found no free spot); use a smaller value");
   }
+  // Number the spheres along z (ids follow): neighbours then have nearby indices, which keeps
+  // each thread's spheres and pairs in its own core's cache (simulator/kernel/fast_forces.h).
+  {
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a].z() < p.x[b].z(); });
+    const Particles q = p;
+    for (std::size_t k = 0; k < n; ++k) {
+      p.x[k] = q.x[order[k]];
+      p.type[k] = q.type[order[k]];
+      p.radius[k] = q.radius[order[k]];
+      p.mass[k] = q.mass[order[k]];
+    }
+  }
   add_walls(p, c, z_init);
   finish_particles(p);
   s.walls.top_z = z_init;

@@ -5,8 +5,9 @@ target_include_directories(test_start_file PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(test_start_file PRIVATE GTest::gtest_main GTest::gmock)
 gtest_discover_tests(test_start_file)
 
-# Contact laws, engine, whole runs of the tiny scene, and the observables against hand computation.
-foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables)
+# Contact laws, engine, whole runs of the tiny scene, the observables against hand computation,
+# and the production force kernel against the reference kernel and across thread counts.
+foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
