@@ -96,6 +96,12 @@ class EngineImpl final : public Engine {
     const ThreadPlan& plan = this->plan(nt);
     m_moved.assign(nt, 0.0);
     const double h = 0.5 * dt;
+    // the walls' own motion first (as move_walls), then each thread moves its spheres: its
+    // mobile ones, and the bottom wall's (thread 0) or the top wall's (last thread)
+    walls.bottom_x += walls.bottom_vx * dt;
+    walls.top_x += walls.top_vx * dt;
+    walls.top_z += walls.top_vz * dt;
+    const std::size_t first_top = n_mob + p.n_bottom;
     pool.run_per_thread([&](std::size_t th) {
       double moved = 0;
       for (std::size_t a = plan.mobile_begin[th]; a < plan.mobile_begin[th + 1]; ++a) {
@@ -104,12 +110,21 @@ class EngineImpl final : public Engine {
         p.w[a] += (h * p.inv_inertia[a]) * p.t[a];
         moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
       }
+      auto move = [&](std::size_t a0, std::size_t a1, const Vec3& v, bool top) {
+        for (std::size_t a = a0; a < a1; ++a) {
+          p.v[a] = v;
+          p.w[a].setZero();
+          p.x[a] += dt * p.v[a];
+          if (top) p.x[a].z() = walls.top_z;
+          moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
+        }
+      };
+      if (th == 0) move(n_mob, first_top, Vec3(walls.bottom_vx, 0, 0), false);
+      if (th + 1 == nt) move(first_top, p.size(), Vec3(walls.top_vx, 0, walls.top_vz), true);
       m_moved[th] = moved;
     });
-    move_walls(p, walls, dt);
     double moved = 0;
     for (double m : m_moved) moved = std::max(moved, m);
-    for (std::size_t a = n_mob; a < p.size(); ++a) moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
     if (moved > 0.25 * list.skin() * list.skin()) {
       list.build(p, box);
       return true;
