@@ -38,6 +38,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/app/run.h"
+#include "simulator/kernel/fast_forces.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 
@@ -82,6 +83,7 @@ constexpr const char* kUsage =
     "  --no-lammps          skip the LAMMPS rows (by default they run when lmp is on PATH)\n"
     "  --busy               keep a child process spinning on a core while timing\n"
     "  --fixed-threads      never fall back to one thread (turns the contention probe off)\n"
+    "  --isa NAME           pair pass instruction set: portable, v3 (AVX2) or v4 (AVX-512); default the best\n"
     "  --identity-steps N   steps of the thread-count identity check (default 2000, 0 skips)\n"
     "  --help               this text\n"
     "Options take their value as the next argument or after '=' (--steps=2000).\n";
@@ -146,6 +148,12 @@ Options parse_options(int argc, char** argv) {
       o.lammps = !flag();
     } else if (opt == "--busy") {
       o.busy = flag();
+    } else if (opt == "--isa") {
+      const std::string v = value();
+      if (v == "portable") force_kernel_isa(KernelIsa::portable);
+      else if (v == "v3") force_kernel_isa(KernelIsa::v3);
+      else if (v == "v4") force_kernel_isa(KernelIsa::v4);
+      else bad_usage("--isa must be portable, v3 or v4 (got '" + v + "')");
     } else if (opt == "--fixed-threads") {
       o.fixed_threads = flag();
     } else if (opt == "--identity-steps") {
@@ -214,6 +222,8 @@ void print_context(int argc, char** argv, const Options& o) {
 #ifdef SHEARSIM_CH_ONLY
   std::printf("# build has SHEARSIM_CH_ONLY: CH alone\n");
 #endif
+  std::printf("# production kernel's pair pass: %s (best on this CPU: %s)\n", kernel_isa_name(kernel_isa()),
+              kernel_isa_name(best_kernel_isa()));
   std::printf("# busy process: %s\n", o.busy ? "yes, one child spinning while timing (--busy)" : "none");
 }
 

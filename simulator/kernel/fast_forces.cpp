@@ -1,6 +1,8 @@
 #include "simulator/kernel/fast_forces.h"
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace sim {
 
@@ -108,6 +110,43 @@ void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTab
   for (std::size_t u = t + 1; u < nt; ++u) mobile_begin[u] = n_mob;
   const std::size_t first_top = n_mob + p.n_bottom;
   for (std::size_t b = n_mob_blocks; b < n_blocks; ++b) blocks[b * kSphereBlock < first_top ? 0 : nt - 1].push_back(b);
+}
+
+}  // namespace sim
+
+namespace sim {
+
+namespace {
+KernelIsa detect_isa() {
+#ifdef SHEARSIM_KERNEL_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v4")) return KernelIsa::v4;
+  if (__builtin_cpu_supports("x86-64-v3")) return KernelIsa::v3;
+#endif
+  return KernelIsa::portable;
+}
+KernelIsa g_isa = detect_isa();
+}  // namespace
+
+KernelIsa best_kernel_isa() {
+  static const KernelIsa best = detect_isa();
+  return best;
+}
+KernelIsa kernel_isa() { return g_isa; }
+void force_kernel_isa(KernelIsa isa) {
+  if (static_cast<int>(isa) > static_cast<int>(best_kernel_isa()))
+    throw std::invalid_argument(std::string("this CPU cannot run the ") + kernel_isa_name(isa) + " force kernel");
+  g_isa = isa;
+}
+const char* kernel_isa_name(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::v4:
+      return "x86-64-v4 (AVX-512)";
+    case KernelIsa::v3:
+      return "x86-64-v3 (AVX2)";
+    default:
+      return "portable";
+  }
 }
 
 }  // namespace sim

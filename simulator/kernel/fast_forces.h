@@ -105,7 +105,7 @@ struct ThreadPlan {
 // The pair pass over pairs [k0, k1). dt_history: dt in a step, 0 for the set-up evaluation.
 // The new histories go to pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
 template <bool kTally, bool kPowerOne, class Law>
-void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
+__attribute__((always_inline)) inline void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
                std::size_t k1) {
   const double* __restrict x = p.x.data()->data();
   const double* __restrict v = p.v.data()->data();
@@ -190,13 +190,56 @@ void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& 
   }
 }
 
+// Instruction sets of the pair pass. The loop above is compiled three times from the same
+// source: for the build's target (portable x86-64 unless SHEARSIM_ARCH says otherwise), and
+// for x86-64-v3 (AVX2) and x86-64-v4 (AVX-512) through GCC's target attribute; the fastest
+// the CPU runs is taken at run time. Every operation is IEEE-754 and none is fused
+// (-ffp-contract=off), so all three give the same bits (tested).
+enum class KernelIsa { portable, v3, v4 };
+KernelIsa kernel_isa();                      // the one in use (the best the CPU has, unless forced)
+KernelIsa best_kernel_isa();                 // the best the CPU has
+void force_kernel_isa(KernelIsa isa);        // for tests and benchmarks; throws if the CPU lacks it
+const char* kernel_isa_name(KernelIsa isa);
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SHEARSIM_KERNEL_DISPATCH 1
+template <bool kTally, bool kPowerOne, class Law>
+__attribute__((target("arch=x86-64-v4"))) void pair_loop_v4(const Law& law, const Particles& p, VerletList& list,
+                                                            PairTable& pt, double dt_history, std::size_t k0,
+                                                            std::size_t k1) {
+  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+}
+template <bool kTally, bool kPowerOne, class Law>
+__attribute__((target("arch=x86-64-v3"))) void pair_loop_v3(const Law& law, const Particles& p, VerletList& list,
+                                                            PairTable& pt, double dt_history, std::size_t k0,
+                                                            std::size_t k1) {
+  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+}
+#endif
+
+template <bool kTally, bool kPowerOne, class Law>
+void pair_loop_isa(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history,
+                   std::size_t k0, std::size_t k1) {
+#ifdef SHEARSIM_KERNEL_DISPATCH
+  switch (kernel_isa()) {
+    case KernelIsa::v4:
+      return pair_loop_v4<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+    case KernelIsa::v3:
+      return pair_loop_v3<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+    default:
+      break;
+  }
+#endif
+  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+}
+
 template <bool kTally, class Law>
 void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
                std::size_t k1) {
   if (law.tangential.friction().power_one())
-    pair_loop<kTally, true>(law, p, list, pt, dt_history, k0, k1);
+    pair_loop_isa<kTally, true>(law, p, list, pt, dt_history, k0, k1);
   else
-    pair_loop<kTally, false>(law, p, list, pt, dt_history, k0, k1);
+    pair_loop_isa<kTally, false>(law, p, list, pt, dt_history, k0, k1);
 }
 
 // The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:

@@ -20,6 +20,7 @@
 #include "formats/record.h"
 #include "simulator/app/run.h"
 #include "simulator/engine.h"
+#include "simulator/kernel/fast_forces.h"
 #include "simulator/record/recorder.h"
 
 using namespace sim;
@@ -535,5 +536,59 @@ TEST(FastKernel, StribeckWithHugeVcEqualsCoulombBitForBit) {
   EXPECT_EQ(t_ch, t_sh);
   EXPECT_GT(n_sliding, 0) << "friction's cap must act for the comparison to mean anything";
   std::printf("%lld sliding contacts over the tallied steps\n", static_cast<long long>(n_sliding));
+  if (!HasFailure()) clean_up(dir);
+}
+
+// The pair pass compiled for the build's target, for x86-64-v3 and for x86-64-v4 (whichever
+// this CPU runs) gives the same bits: same trajectory, histories and statistics.
+TEST(FastKernel, EveryInstructionSetGivesTheSameBits) {
+  const KernelIsa best = best_kernel_isa();
+  if (best == KernelIsa::portable) GTEST_SKIP() << "this CPU runs only the portable pair pass";
+  const fs::path dir = scratch_dir("isa");
+  for (const std::string model : {"ch", "sh"}) {
+    const Prepared s = prepare(dir, {"contact.model=" + model});
+    ContactParams cp = s.config.contact;
+    cp.v_c = 1e-3;  // sh: most contacts on the weakening branch
+    struct Run {
+      std::vector<Vec3> x, v, w, f, xi;
+      std::vector<double> tallies;
+    };
+    std::vector<Run> runs;
+    std::vector<KernelIsa> isas = {KernelIsa::portable, KernelIsa::v3, KernelIsa::v4};
+    while (isas.back() != best) isas.pop_back();
+    for (KernelIsa isa : isas) {
+      force_kernel_isa(isa);
+      auto e = engine_from(s, cp, Engine::Kernel::fast, 1);
+      e->setup_forces();
+      Run r;
+      for (int k = 1; k <= 300; ++k) {
+        e->step(k % 10 == 0, nullptr);
+        const auto t = tally_fields(e->tally);
+        r.tallies.insert(r.tallies.end(), t.begin(), t.end());
+      }
+      r.x = e->p.x;
+      r.v = e->p.v;
+      r.w = e->p.w;
+      r.f = e->p.f;
+      r.xi = e->list.m_xi;
+      runs.push_back(std::move(r));
+    }
+    force_kernel_isa(best);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      SCOPED_TRACE(model + ": " + kernel_isa_name(isas[k]) + " against " + kernel_isa_name(isas[0]));
+      EXPECT_EQ(runs[k].x, runs[0].x);
+      EXPECT_EQ(runs[k].v, runs[0].v);
+      EXPECT_EQ(runs[k].w, runs[0].w);
+      EXPECT_EQ(runs[k].f, runs[0].f);
+      EXPECT_EQ(runs[k].xi, runs[0].xi);
+      EXPECT_EQ(runs[k].tallies, runs[0].tallies);
+    }
+    // the reference kernel rounds differently: the same comparison against it must fail,
+    // or this test could not see a difference between instruction sets either
+    auto ref = engine_from(s, cp, Engine::Kernel::reference, 1);
+    ref->setup_forces();
+    for (int k = 1; k <= 300; ++k) ref->step(k % 10 == 0, nullptr);
+    EXPECT_NE(ref->p.x, runs[0].x);
+  }
   if (!HasFailure()) clean_up(dir);
 }
