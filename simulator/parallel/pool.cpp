@@ -6,6 +6,8 @@ namespace sim {
 
 namespace {
 
+constexpr std::uint64_t kExhausted = 0xffffffffu;  // next-task value of a closed pass
+
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -38,26 +40,28 @@ WorkerPool::WorkerPool(int n_threads, double spin_us) : m_n_threads(n_threads < 
 }
 
 WorkerPool::~WorkerPool() {
-  m_stop.store(true, std::memory_order_release);
-  m_pass_seq.fetch_add(1, std::memory_order_acq_rel);
-  m_pass_seq.notify_all();
+  m_stop.store(true, std::memory_order_seq_cst);
+  m_pass_seq.fetch_add(1, std::memory_order_seq_cst);
+  m_idle.wake();
   for (auto& t : m_workers) t.join();
 }
 
 void WorkerPool::worker_loop(std::size_t index) {
   std::uint32_t seen = m_pass_seq.load(std::memory_order_acquire);
   for (;;) {
-    auto changed = [&] { return m_pass_seq.load(std::memory_order_acquire) != seen; };
-    if (!spin_until(changed, m_spin_us))
-      while (!changed()) m_pass_seq.wait(seen, std::memory_order_acquire);
+    // (m_stop too: a worker that starts only after the pool is being destroyed must not sleep)
+    auto changed = [&] {
+      return m_pass_seq.load(std::memory_order_seq_cst) != seen || m_stop.load(std::memory_order_seq_cst);
+    };
+    if (!spin_until(changed, m_spin_us)) m_idle.wait(changed);
     if (m_stop.load(std::memory_order_acquire)) return;
     seen = m_pass_seq.load(std::memory_order_acquire);
     if (!m_per_thread.load(std::memory_order_acquire)) {
       take_tasks(seen);
     } else if (claim_part(seen, index)) {
       (*m_task.load(std::memory_order_relaxed))(index);
-      if (m_done.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<std::size_t>(m_n_threads))
-        m_done.notify_all();
+      if (m_done.fetch_add(1, std::memory_order_seq_cst) + 1 == static_cast<std::size_t>(m_n_threads))
+        m_waiting.wake();
     }
   }
 }
@@ -82,8 +86,8 @@ void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
   m_done.store(0, std::memory_order_relaxed);
   m_per_thread.store(true, std::memory_order_relaxed);
   m_claimed.store(static_cast<std::uint64_t>(pass) << 32, std::memory_order_release);
-  m_pass_seq.store(pass, std::memory_order_release);
-  m_pass_seq.notify_all();
+  m_pass_seq.store(pass, std::memory_order_seq_cst);
+  m_idle.wake();
   std::size_t mine = 0;
   for (std::size_t t = 0; t < nt; ++t)
     if (claim_part(pass, t)) {
@@ -91,11 +95,9 @@ void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
       ++mine;
     }
   const std::size_t all = nt;
-  m_done.fetch_add(mine, std::memory_order_acq_rel);
-  auto all_done = [&] { return m_done.load(std::memory_order_acquire) == all; };
-  if (!spin_until(all_done, m_spin_us))
-    for (std::size_t d = m_done.load(std::memory_order_acquire); d != all; d = m_done.load(std::memory_order_acquire))
-      m_done.wait(d, std::memory_order_acquire);
+  m_done.fetch_add(mine, std::memory_order_seq_cst);
+  auto all_done = [&] { return m_done.load(std::memory_order_seq_cst) == all; };
+  if (!spin_until(all_done, m_spin_us)) m_waiting.wait(all_done);
 }
 
 void WorkerPool::take_tasks(std::uint32_t pass) {
@@ -106,8 +108,8 @@ void WorkerPool::take_tasks(std::uint32_t pass) {
     if (t >= m_n_tasks.load(std::memory_order_relaxed)) return;
     if (!m_work.compare_exchange_weak(v, v + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
     (*m_task.load(std::memory_order_relaxed))(static_cast<std::size_t>(t));
-    if (m_done.fetch_add(1, std::memory_order_acq_rel) + 1 == m_n_tasks.load(std::memory_order_relaxed))
-      m_done.notify_all();
+    if (m_done.fetch_add(1, std::memory_order_seq_cst) + 1 == m_n_tasks.load(std::memory_order_relaxed))
+      m_waiting.wake();
     v = m_work.load(std::memory_order_acquire);
   }
 }
@@ -118,18 +120,20 @@ void WorkerPool::run(std::size_t n_tasks, const std::function<void(std::size_t)>
     return;
   }
   const std::uint32_t pass = m_pass_seq.load(std::memory_order_relaxed) + 1;
+  // Close the previous pass first: a thread still holding its last counter value must fail
+  // to claim once the task count below changes (see take_tasks).
+  m_work.store((static_cast<std::uint64_t>(pass - 1) << 32) | kExhausted, std::memory_order_seq_cst);
   m_task.store(&task, std::memory_order_relaxed);
   m_n_tasks.store(n_tasks, std::memory_order_relaxed);
   m_done.store(0, std::memory_order_relaxed);
   m_per_thread.store(false, std::memory_order_relaxed);
   m_work.store(static_cast<std::uint64_t>(pass) << 32, std::memory_order_release);
-  m_pass_seq.store(pass, std::memory_order_release);
-  m_pass_seq.notify_all();
+  m_pass_seq.store(pass, std::memory_order_seq_cst);
+  m_idle.wake();
   take_tasks(pass);
-  auto all_done = [&] { return m_done.load(std::memory_order_acquire) == n_tasks; };
-  if (!spin_until(all_done, m_spin_us))
-    for (std::size_t d = m_done.load(std::memory_order_acquire); d != n_tasks; d = m_done.load(std::memory_order_acquire))
-      m_done.wait(d, std::memory_order_acquire);
+  auto all_done = [&] { return m_done.load(std::memory_order_seq_cst) == n_tasks; };
+  if (!spin_until(all_done, m_spin_us)) m_waiting.wait(all_done);
+  m_work.store((static_cast<std::uint64_t>(pass) << 32) | kExhausted, std::memory_order_seq_cst);
 }
 
 void WorkerPool::begin_step() {
@@ -152,21 +156,23 @@ void WorkerPool::begin_step() {
 void WorkerPool::end_step(bool plain) {
   const double dt = now_seconds() - m_step_start;
   const std::int64_t phase = m_step % kPeriod;
-  if (m_adaptive && plain && phase < 2 * kProbe) {
-    if (m_serial_step) {
-      m_time_serial += dt;
-      ++m_count_serial;
-    } else {
-      m_time_parallel += dt;
-      ++m_count_parallel;
+  if (m_adaptive && phase < 2 * kProbe) {
+    // plain steps (k = 0) are compared when both probes had some, else all steps (k = 1)
+    for (int k = 0; k < 2; ++k) {
+      if (k == 0 && !plain) continue;
+      (m_serial_step ? m_time_serial[k] : m_time_parallel[k]) += dt;
+      ++(m_serial_step ? m_count_serial[k] : m_count_parallel[k]);
     }
   }
   if (phase == 2 * kProbe - 1) {
-    if (m_count_serial > 0 && m_count_parallel > 0)
-      m_prefer_serial = m_time_serial / static_cast<double>(m_count_serial) <
-                        m_time_parallel / static_cast<double>(m_count_parallel);
-    m_time_serial = m_time_parallel = 0;
-    m_count_serial = m_count_parallel = 0;
+    const int k = (m_count_serial[0] > 0 && m_count_parallel[0] > 0) ? 0 : 1;
+    if (m_count_serial[k] > 0 && m_count_parallel[k] > 0)
+      m_prefer_serial = m_time_serial[k] / static_cast<double>(m_count_serial[k]) <
+                        m_time_parallel[k] / static_cast<double>(m_count_parallel[k]);
+    for (int u = 0; u < 2; ++u) {
+      m_time_serial[u] = m_time_parallel[u] = 0;
+      m_count_serial[u] = m_count_parallel[u] = 0;
+    }
   }
   (m_serial_step ? m_steps_serial : m_steps_parallel)++;
   ++m_step;

@@ -8,27 +8,52 @@
 //
 // Waiting. A worker with nothing to do spins for `spin_us` microseconds (the gap between two
 // passes of one step is shorter than that), then sleeps in the kernel (futex) until the next
-// pass; spin_us = 0 sleeps at once. A spinning barrier never waits unboundedly for a thread
-// that the operating system has descheduled, because it sleeps after spin_us.
+// pass; spin_us = 0 sleeps at once (a condition variable, so the core is free for others).
 //
 // Contention. When another process holds a core, a worker can be descheduled for a whole
 // time slice (milliseconds) in the middle of a task, and the step waits for it. The engine
 // therefore brackets each step with begin_step / end_step and the pool times the steps: at the
 // start of every period of kPeriod steps it runs kProbe steps on the calling thread alone and
 // kProbe steps with all threads, and for the rest of the period keeps whichever had the
-// smaller mean time per step (only steps the engine calls plain count: no list build, no
-// statistics). Since results do not depend on the thread count, switching costs nothing in
+// smaller mean time per step (of the steps the engine calls plain, without a list build or
+// statistics, when both probes had some; else of all steps). Since results do not depend on the thread count, switching costs nothing in
 // reproducibility.
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
 namespace sim {
+
+// Sleeping until a condition holds, without lost wake-ups: a sleeper registers before it
+// checks the condition under the mutex; a waker that changed the condition wakes only when
+// someone is registered (both sides sequentially consistent, so one of them sees the other).
+class Sleeper {
+ public:
+  template <class Pred>
+  void wait(Pred ready) {
+    std::unique_lock<std::mutex> lock(m_mutex);
+    m_sleepers.fetch_add(1, std::memory_order_seq_cst);
+    m_cv.wait(lock, ready);
+    m_sleepers.fetch_sub(1, std::memory_order_seq_cst);
+  }
+  void wake() {
+    if (m_sleepers.load(std::memory_order_seq_cst) == 0) return;
+    { std::lock_guard<std::mutex> lock(m_mutex); }
+    m_cv.notify_all();
+  }
+
+ private:
+  std::mutex m_mutex;
+  std::condition_variable m_cv;
+  std::atomic<int> m_sleepers{0};
+};
 
 class WorkerPool {
  public:
@@ -79,12 +104,15 @@ class WorkerPool {
   std::atomic<bool> m_per_thread{false};
   std::atomic<std::uint64_t> m_claimed{0};
   std::atomic<bool> m_stop{false};
+  Sleeper m_idle;     // workers waiting for a pass
+  Sleeper m_waiting;  // the caller waiting for the pass to end
   // adaptive choice between all threads and the calling thread alone
   bool m_serial_step = false;  // this step runs on the calling thread alone
   std::int64_t m_step = 0;     // steps begun
   std::int64_t m_steps_parallel = 0, m_steps_serial = 0;
-  double m_time_parallel = 0, m_time_serial = 0;  // seconds of plain probe steps, this period
-  std::int64_t m_count_parallel = 0, m_count_serial = 0;
+  // seconds and counts of the probe steps of this period: [0] plain steps, [1] all steps
+  double m_time_parallel[2] = {0, 0}, m_time_serial[2] = {0, 0};
+  std::int64_t m_count_parallel[2] = {0, 0}, m_count_serial[2] = {0, 0};
   bool m_prefer_serial = false;
   double m_step_start = 0;
 };

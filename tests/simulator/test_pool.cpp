@@ -1,0 +1,73 @@
+// The thread pool of the force passes: every task and every per-thread part runs exactly
+// once per pass, for any thread count and wait policy, across many passes in a row.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "simulator/parallel/pool.h"
+
+using namespace sim;
+
+TEST(WorkerPool, EveryTaskRunsOncePerPass) {
+  for (int nt : {1, 2, 3, 4})
+    for (double spin : {0.0, 50.0}) {
+      WorkerPool pool(nt, spin);
+      pool.set_adaptive(false);
+      std::vector<std::atomic<int>> hits(37);
+      for (int pass = 0; pass < 500; ++pass) {
+        pool.begin_step();
+        const std::size_t n = 1 + static_cast<std::size_t>(pass % 37);
+        pool.run(n, [&](std::size_t t) { hits[t].fetch_add(1); });
+        pool.end_step(true);
+      }
+      // task t exists in the passes with n > t
+      for (std::size_t t = 0; t < hits.size(); ++t) {
+        int expected = 0;
+        for (int pass = 0; pass < 500; ++pass) expected += (1 + pass % 37) > static_cast<int>(t);
+        EXPECT_EQ(hits[t].load(), expected) << nt << " threads, spin " << spin << ", task " << t;
+      }
+      EXPECT_EQ(pool.steps_serial(), nt == 1 ? 500 : 0);
+    }
+}
+
+TEST(WorkerPool, EveryPartRunsOncePerPassAndMostlyOnItsOwnThread) {
+  for (int nt : {1, 2, 3}) {
+    WorkerPool pool(nt, 50.0);
+    pool.set_adaptive(false);
+    std::vector<std::atomic<int>> hits(static_cast<std::size_t>(nt));
+    std::vector<std::thread::id> owner(static_cast<std::size_t>(nt));
+    std::atomic<int> same{0};
+    for (int pass = 0; pass < 300; ++pass) {
+      pool.begin_step();
+      pool.run_per_thread([&](std::size_t t) {
+        hits[t].fetch_add(1);
+        if (pass == 0) owner[t] = std::this_thread::get_id();
+        else if (owner[t] == std::this_thread::get_id()) same.fetch_add(1);
+      });
+      // a dynamic pass in between must not disturb the next per-thread pass
+      pool.run(5, [&](std::size_t) {});
+      pool.end_step(true);
+    }
+    for (int t = 0; t < nt; ++t) EXPECT_EQ(hits[static_cast<std::size_t>(t)].load(), 300) << nt << " threads";
+    // part 0 always runs on the caller; the others on their own thread unless the caller took over
+    EXPECT_GT(same.load(), 0);
+  }
+}
+
+TEST(WorkerPool, AdaptiveModeProbesBothAndCountsEveryStep) {
+  WorkerPool pool(2, 50.0);
+  const std::int64_t steps = 3 * WorkerPool::kPeriod;
+  std::atomic<long> work{0};
+  for (std::int64_t s = 0; s < steps; ++s) {
+    pool.begin_step();
+    pool.run(4, [&](std::size_t) { work.fetch_add(1); });
+    pool.end_step(true);
+  }
+  EXPECT_EQ(work.load(), 4 * steps);
+  EXPECT_EQ(pool.steps_serial() + pool.steps_parallel(), steps);
+  // each period starts with kProbe steps on the calling thread and kProbe on all threads
+  EXPECT_GE(pool.steps_serial(), 3 * WorkerPool::kProbe);
+  EXPECT_GE(pool.steps_parallel(), 3 * WorkerPool::kProbe);
+}
