@@ -159,21 +159,7 @@ class EngineImpl final : public Engine {
     });
     BlockSums sum;
     for (const BlockSums& b : m_blocks) add_block(sum, b);
-    t = StepTally{};
-    t.e_friction = sum.e_friction;
-    t.n_clamped = sum.n_clamped;
-    t.max_sqrt_dr = sum.max_sqrt_dr;
-    t.max_overlap_ratio = sum.max_ratio;
-    t.worst_i = sum.worst_i;
-    t.worst_j = sum.worst_j;
-    if constexpr (kTally) {
-      t.n_contacts = sum.n_contacts;
-      t.n_wall_contacts = sum.n_wall_contacts;
-      t.n_sliding = sum.n_sliding;
-      t.sum_e_n = sum.sum_e_n;
-      t.sum_e_t = sum.sum_e_t;
-      t.sum_mu = sum.sum_mu;
-    }
+    t = sum.tally;  // (the statistics of tally steps stay zero on the others)
     if constexpr (kKick) {
       t.e_damping = -sum.p_damp * dt;
       t.e_tangential = -sum.p_tang * dt;

@@ -73,14 +73,11 @@ struct PairTable {
   void build(const VerletList& list, const Particles& p);
 };
 
-// Sums of one block of spheres.
+// Sums of one block of spheres: the step's statistics (StepTally, combined with merge_tally)
+// and the audit's powers and the finite check.
 struct BlockSums {
+  StepTally tally;
   double p_damp = 0, p_tang = 0;  // W: damping and tangential power at full-step velocities
-  double e_friction = 0;
-  double sum_e_n = 0, sum_e_t = 0, sum_mu = 0;
-  double max_sqrt_dr = 0, max_ratio = 0;
-  std::uint32_t worst_i = 0, worst_j = 0;
-  std::int64_t n_clamped = 0, n_contacts = 0, n_wall_contacts = 0, n_sliding = 0;
   bool finite = true;
   std::uint32_t first_bad = 0;  // first sphere with a non-finite force or torque
 };
@@ -290,23 +287,23 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
           to += ra * (-n.cross(ft));
           fto += ft;
         }
-        s.e_friction += ef[k];
-        s.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
-        s.max_sqrt_dr = std::max(s.max_sqrt_dr, sq[k]);
-        if (ratio[k] > s.max_ratio) {
-          s.max_ratio = ratio[k];
-          s.worst_i = static_cast<std::uint32_t>(a);
-          s.worst_j = pt.j[k];
+        s.tally.e_friction += ef[k];
+        s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
+        s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);
+        if (ratio[k] > s.tally.max_overlap_ratio) {
+          s.tally.max_overlap_ratio = ratio[k];
+          s.tally.worst_i = static_cast<std::uint32_t>(a);
+          s.tally.worst_j = pt.j[k];
         }
         if constexpr (kTally) {
           ssum += sq[k];
           if (sq[k] > 0.0) {
-            ++s.n_contacts;
-            s.n_wall_contacts += (pt.j[k] >= n_mob);
-            s.n_sliding += static_cast<std::int64_t>(flags[k]) & 1;
-            s.sum_e_n += law.normal.energy(sq[k], dl[k]);
-            s.sum_mu += mu[k];
-            if constexpr (Law::has_history) s.sum_e_t += law.tangential.energy(sq[k], xi[k].squaredNorm());
+            ++s.tally.n_contacts;
+            s.tally.n_wall_contacts += (pt.j[k] >= n_mob);
+            s.tally.n_sliding += static_cast<std::int64_t>(flags[k]) & 1;
+            s.tally.sum_e_n += law.normal.energy(sq[k], dl[k]);
+            s.tally.sum_mu += mu[k];
+            if constexpr (Law::has_history) s.tally.sum_e_t += law.tangential.energy(sq[k], xi[k].squaredNorm());
           }
         }
       }
@@ -340,22 +337,9 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
 
 // Block sums combined in block order.
 inline void add_block(BlockSums& into, const BlockSums& b) {
+  merge_tally(into.tally, b.tally);
   into.p_damp += b.p_damp;
   into.p_tang += b.p_tang;
-  into.e_friction += b.e_friction;
-  into.sum_e_n += b.sum_e_n;
-  into.sum_e_t += b.sum_e_t;
-  into.sum_mu += b.sum_mu;
-  into.max_sqrt_dr = std::max(into.max_sqrt_dr, b.max_sqrt_dr);
-  if (b.max_ratio > into.max_ratio) {
-    into.max_ratio = b.max_ratio;
-    into.worst_i = b.worst_i;
-    into.worst_j = b.worst_j;
-  }
-  into.n_clamped += b.n_clamped;
-  into.n_contacts += b.n_contacts;
-  into.n_wall_contacts += b.n_wall_contacts;
-  into.n_sliding += b.n_sliding;
   if (!b.finite && into.finite) {
     into.finite = false;
     into.first_bad = b.first_bad;

@@ -28,6 +28,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The tiny scene with the Coulomb law and normal damping tau (s), compressed and sheared to
+// strain 0.005, as its checkpoint in dir.
+struct Prepared {
+  Cli cli;
+  formats::CheckpointData ck;
+};
+Prepared sheared_tiny_packing(const fs::path& dir, const std::string& tau) {
+  const std::string ini = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
+  const std::string ck_path = (dir / "state.ckpt.h5").string();
+  std::vector<std::string> args = {"shearsim", "--config", ini, "--contact.model=ch", "--contact.tau=" + tau,
+                                   "--protocol.strain_target=0.005", "--output.sample_every=0",
+                                   "--output.snapshot_every=0", "--output.checkpoint=" + ck_path,
+                                   "--output.file=" + (dir / "unused.h5").string()};
+  std::vector<const char*> av;
+  for (auto& a : args) av.push_back(a.c_str());
+  Prepared p{parse_command_line(static_cast<int>(av.size()), av.data()), {}};
+  run_simulation(p.cli);
+  p.ck = formats::read_checkpoint(ck_path);
+  return p;
+}
+
 std::string find_lmp() {
   for (const char* name : {"lmp", "lmp_serial"})
     if (std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0) return name;
@@ -42,18 +63,9 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   const fs::path dir = fs::temp_directory_path() / ("shearsim_lammps_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   // A compressed, briefly sheared tiny packing with the Coulomb law.
-  const std::string ini = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
-  const std::string ck_path = (dir / "state.ckpt.h5").string();
-  std::vector<std::string> args = {"shearsim", "--config", ini, "--contact.model=ch", "--contact.tau=0",
-                                   "--protocol.strain_target=0.005", "--output.sample_every=0",
-                                   "--output.snapshot_every=0", "--output.checkpoint=" + ck_path,
-                                   "--output.file=" + (dir / "unused.h5").string()};
-  std::vector<const char*> av;
-  for (auto& a : args) av.push_back(a.c_str());
-  const Cli cli = parse_command_line(static_cast<int>(av.size()), av.data());
-  run_simulation(cli);
-  const formats::CheckpointData ck = formats::read_checkpoint(ck_path);
-  const Config& c = cli.config;
+  const Prepared prep = sheared_tiny_packing(dir, "0");
+  const formats::CheckpointData& ck = prep.ck;
+  const Config& c = prep.cli.config;
 
   Particles p;
   Box box;
@@ -157,18 +169,9 @@ TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   const fs::path dir = fs::temp_directory_path() / ("shearsim_lammps_damped_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::string ini = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
-  const std::string ck_path = (dir / "state.ckpt.h5").string();
-  std::vector<std::string> args = {"shearsim", "--config", ini, "--contact.model=ch", "--contact.tau=1e-3",
-                                   "--protocol.strain_target=0.005", "--output.sample_every=0",
-                                   "--output.snapshot_every=0", "--output.checkpoint=" + ck_path,
-                                   "--output.file=" + (dir / "unused.h5").string()};
-  std::vector<const char*> av;
-  for (auto& a : args) av.push_back(a.c_str());
-  const Cli cli = parse_command_line(static_cast<int>(av.size()), av.data());
-  run_simulation(cli);
-  const formats::CheckpointData ck = formats::read_checkpoint(ck_path);
-  const Config& c = cli.config;
+  const Prepared prep = sheared_tiny_packing(dir, "1e-3");
+  const formats::CheckpointData& ck = prep.ck;
+  const Config& c = prep.cli.config;
   ASSERT_GT(c.contact.tau, 0.0);
   ASSERT_FALSE(c.contact.limit_damping) << "in.parity_damped runs LAMMPS without limit_damping";
 
