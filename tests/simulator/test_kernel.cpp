@@ -22,6 +22,7 @@
 #include "simulator/engine.h"
 #include "simulator/kernel/fast_forces.h"
 #include "simulator/record/recorder.h"
+#include "tests/simulator/same_state.h"
 
 using namespace sim;
 namespace fs = std::filesystem;
@@ -53,19 +54,6 @@ Cli tiny_cli(const fs::path& dir, const std::string& name, std::vector<std::stri
   return parse_command_line(static_cast<int>(argv.size()), argv.data());
 }
 
-void expect_same_state(const formats::CheckpointData& a, const formats::CheckpointData& b) {
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.strain, b.strain);
-  EXPECT_EQ(a.position, b.position);
-  EXPECT_EQ(a.velocity, b.velocity);
-  EXPECT_EQ(a.spin, b.spin);
-  EXPECT_EQ(a.force, b.force);
-  EXPECT_EQ(a.torque, b.torque);
-  EXPECT_EQ(a.hist_i, b.hist_i);
-  EXPECT_EQ(a.hist_j, b.hist_j);
-  EXPECT_EQ(a.hist_xi, b.hist_xi);
-  EXPECT_EQ(a.accumulators, b.accumulators);
-}
 
 // A compressed tiny packing sheared to a small strain with the options in extra (the contact
 // law), read back from its checkpoint, as test_lammps_parity.cpp prepares its state. The

@@ -14,6 +14,7 @@
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 #include "simulator/start_file.h"
+#include "tests/simulator/same_state.h"
 
 using namespace sim;
 namespace fs = std::filesystem;
@@ -48,16 +49,6 @@ formats::CheckpointData final_state(const std::string& name) {
   return formats::read_checkpoint(scratch(name + ".ckpt.h5").string());
 }
 
-void expect_same_state(const formats::CheckpointData& a, const formats::CheckpointData& b) {
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.strain, b.strain);
-  EXPECT_EQ(a.position, b.position);
-  EXPECT_EQ(a.velocity, b.velocity);
-  EXPECT_EQ(a.spin, b.spin);
-  EXPECT_EQ(a.hist_i, b.hist_i);
-  EXPECT_EQ(a.hist_xi, b.hist_xi);
-  EXPECT_EQ(a.accumulators, b.accumulators);
-}
 
 }  // namespace
 
