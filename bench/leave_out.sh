@@ -12,9 +12,12 @@ cmake --build "$root/build-ch-only" --target bench_paper -j"$(nproc)" >/dev/null
 state="$root/build/bench_paper_state.ckpt.h5"
 full="$root/build/bin/bench_paper"
 only="$root/build-ch-only/bin/bench_paper"
-[ -f "$state" ] || "$full" --state "$state" --steps 100 --threads-list 1 >/dev/null
+opts=(--state "$state" --threads-list 1 --no-lammps --identity-steps 0)
+[ -f "$state" ] || "$full" "${opts[@]}" --steps 100 --repeats 1 >/dev/null
+# the CH row of the production kernel: "ours ch fast 1 <us/particle-step> ..."
+ch_figure() { awk '$1 == "ours" && $2 == "ch" && $3 == "fast" && $4 == 1 {print $5}'; }
 for r in $(seq "$rounds"); do
-  a=$("$full" --state "$state" --steps "$steps" --threads-list 1 | awk '$1 == "ch" {print $3}')
-  b=$("$only" --state "$state" --steps "$steps" --threads-list 1 | awk '$1 == "ch" {print $3}')
+  a=$("$full" "${opts[@]}" --steps "$steps" | ch_figure)
+  b=$("$only" "${opts[@]}" --steps "$steps" | ch_figure)
   echo "round $r: CH us/particle-step, all laws compiled: $a   CH only: $b   ratio all/only: $(echo "$a / $b" | bc -l | cut -c1-5)"
 done
