@@ -187,25 +187,33 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   }
 }
 
-// Instruction sets of the pair pass. The loop above is compiled three times from the same
-// source: for the build's target (portable x86-64 unless SHEARSIM_ARCH says otherwise), and
-// for x86-64-v3 (AVX2) and x86-64-v4 (AVX-512) through GCC's target attribute; the fastest
-// the CPU runs is taken at run time. Every operation is IEEE-754 and none is fused
-// (-ffp-contract=off), so all three give the same bits (tested).
+// Instruction sets of the pair pass. The loop above is compiled up to three times from the
+// same source: for the build's target (portable x86-64 unless SHEARSIM_ARCH says otherwise),
+// and, where the build's target lacks them, for x86-64-v3 (AVX2) and x86-64-v4 (AVX-512)
+// through GCC's target attribute; the fastest the CPU runs is taken at run time. Every
+// operation is IEEE-754 and none is fused (-ffp-contract=off), so all give the same bits
+// (tested). `portable` names the build's own target.
 enum class KernelIsa { portable, v3, v4 };
 KernelIsa kernel_isa();                      // the one in use (the best the CPU has, unless forced)
 KernelIsa best_kernel_isa();                 // the best the CPU has
 void force_kernel_isa(KernelIsa isa);        // for tests and benchmarks; throws if the CPU lacks it
 const char* kernel_isa_name(KernelIsa isa);
 
+// A variant exists only for instruction sets beyond the build's own (a build for AVX-512
+// already vectorises pair_loop itself for it).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SHEARSIM_KERNEL_DISPATCH 1
+#ifndef __AVX512F__
+#define SHEARSIM_KERNEL_V4 1
 template <bool kTally, bool kPowerOne, class Law>
 __attribute__((target("arch=x86-64-v4"))) void pair_loop_v4(const Law& law, const Particles& p, VerletList& list,
                                                             PairTable& pt, double dt_history, std::size_t k0,
                                                             std::size_t k1) {
   pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
 }
+#endif
+#ifndef __AVX2__
+#define SHEARSIM_KERNEL_V3 1
 template <bool kTally, bool kPowerOne, class Law>
 __attribute__((target("arch=x86-64-v3"))) void pair_loop_v3(const Law& law, const Particles& p, VerletList& list,
                                                             PairTable& pt, double dt_history, std::size_t k0,
@@ -213,19 +221,16 @@ __attribute__((target("arch=x86-64-v3"))) void pair_loop_v3(const Law& law, cons
   pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
 }
 #endif
+#endif
 
 template <bool kTally, bool kPowerOne, class Law>
 void pair_loop_isa(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history,
                    std::size_t k0, std::size_t k1) {
-#ifdef SHEARSIM_KERNEL_DISPATCH
-  switch (kernel_isa()) {
-    case KernelIsa::v4:
-      return pair_loop_v4<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
-    case KernelIsa::v3:
-      return pair_loop_v3<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
-    default:
-      break;
-  }
+#ifdef SHEARSIM_KERNEL_V4
+  if (kernel_isa() == KernelIsa::v4) return pair_loop_v4<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+#endif
+#ifdef SHEARSIM_KERNEL_V3
+  if (kernel_isa() == KernelIsa::v3) return pair_loop_v3<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
 #endif
   pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
 }
