@@ -21,11 +21,6 @@ PairTable& PairTable::operator=(const PairTable& o) {
   j = o.j;
   sx = o.sx;
   sy = o.sy;
-  r_sum = o.r_sum;
-  r_eff = o.r_eff;
-  r_i = o.r_i;
-  r_j = o.r_j;
-  r_min = o.r_min;
   j_begin = o.j_begin;
   j_pairs = o.j_pairs;
   xi_next = o.xi_next;
@@ -43,22 +38,11 @@ void PairTable::build(const VerletList& list, const Particles& p) {
   j.assign(list.m_j.begin(), list.m_j.end());
   sx.resize(n_pairs);
   sy.resize(n_pairs);
-  r_sum.resize(n_pairs);
-  r_eff.resize(n_pairs);
-  r_i.resize(n_pairs);
-  r_j.resize(n_pairs);
-  r_min.resize(n_pairs);
   for (std::size_t a = 0; a + 1 < list.m_begin.size(); ++a)
     for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
       i[k] = static_cast<std::uint32_t>(a);
-      const double ri = p.radius[a], rj = p.radius[j[k]];
       sx[k] = list.m_shift[k].x();
       sy[k] = list.m_shift[k].y();
-      r_sum[k] = ri + rj;
-      r_eff[k] = ri * rj / (ri + rj);  // as the reference kernel's r_eff = R_i R_j / (R_i + R_j)
-      r_i[k] = ri;
-      r_j[k] = rj;
-      r_min[k] = std::min(ri, rj);
     }
   // incidence of the second spheres, by a counting sort that keeps pair order
   j_begin.assign(n + 1, 0);

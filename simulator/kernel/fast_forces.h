@@ -39,7 +39,6 @@ struct PairTable {
   std::size_t n_pairs = 0;
   std::vector<std::uint32_t> i, j;                    // the pair's spheres (i mobile, i < j)
   std::vector<double> sx, sy;                          // periodic shift of r_i - r_j (z: none)
-  std::vector<double> r_sum, r_eff, r_i, r_j, r_min;  // R_i + R_j, R_ij, R_i, R_j, min(R_i, R_j)
   // The pairs in which sphere a is the second sphere: j_pairs[j_begin[a] .. j_begin[a+1]),
   // in increasing i (so in increasing pair index).
   std::vector<std::uint32_t> j_begin, j_pairs;
@@ -111,11 +110,9 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   const std::uint32_t* __restrict pj = pt.j.data();
   const double* __restrict sx = pt.sx.data();
   const double* __restrict sy = pt.sy.data();
-  const double* __restrict r_sum = pt.r_sum.data();
-  const double* __restrict r_eff = pt.r_eff.data();
-  const double* __restrict r_i = pt.r_i.data();
-  const double* __restrict r_j = pt.r_j.data();
-  const double* __restrict r_min = pt.r_min.data();
+  // radii from the spheres (a few kB, always in cache) rather than per-pair copies: the pass
+  // is bound by memory traffic more than by arithmetic
+  const double* __restrict radius = p.radius.data();
   // Histories are read from the list and written to pt.xi_next (the caller swaps the two):
   // reading and writing the same interleaved array would keep GCC from vectorising.
   const double* __restrict xi = Law::has_history ? list.m_xi.data()->data() : nullptr;
@@ -135,7 +132,8 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     const double dy = x[a + 1] - x[b + 1] + sy[k];
     const double dz = x[a + 2] - x[b + 2];
     const double rsq = dx * dx + dy * dy + dz * dz;
-    const double rs = r_sum[k];
+    const double ri = radius[pi[k]], rj = radius[pj[k]];
+    const double rs = ri + rj;
     // written as "not apart" so that a non-finite position counts as touching and its NaN
     // reaches the sphere pass's finite check, as in the reference kernel
     const bool touch = !(rsq >= rs * rs);
@@ -143,7 +141,8 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
     const double delta = touch ? rs - r : 0.0;
-    const double sqrt_dr = std::sqrt(delta * r_eff[k]);
+    const double r_eff = ri * rj / rs;  // as the reference kernel's R_i R_j / (R_i + R_j)
+    const double sqrt_dr = std::sqrt(delta * r_eff);
     const double vrx = v[a] - v[b], vry = v[a + 1] - v[b + 1], vrz = v[a + 2] - v[b + 2];
     const double ddelta_dt = -(vrx * nx + vry * ny + vrz * nz);
     double f_el;
@@ -153,7 +152,6 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     bool capped = false;
     if constexpr (Law::has_history) {
       // v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n
-      const double ri = r_i[k], rj = r_j[k];
       const double ox = ri * w[a] + rj * w[b], oy = ri * w[a + 1] + rj * w[b + 1], oz = ri * w[a + 2] + rj * w[b + 2];
       const double vcx = vrx - (oy * nz - oz * ny);
       const double vcy = vry - (oz * nx - ox * nz);
@@ -177,7 +175,7 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     rk[PairTable::kFty] = touch ? fty : 0.0;
     rk[PairTable::kFtz] = touch ? ftz : 0.0;
     o_sq[k] = sqrt_dr;
-    o_ratio[k] = delta / r_min[k];
+    o_ratio[k] = delta / (ri < rj ? ri : rj);
     o_ef[k] = touch ? e_fric : 0.0;
     o_flags[k] = (touch & capped ? 1.0 : 0.0) + (touch & clamped ? 2.0 : 0.0);
     if constexpr (kTally) {
