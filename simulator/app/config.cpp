@@ -80,7 +80,7 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"start.units", &c.start_units, "", "si | cgs", "unit system of a LAMMPS data file"},
       {"start.bottom_type", &c.bottom_type, "1", "atom type", "atom type of the bottom-wall spheres"},
       {"start.top_type", &c.top_type, "1", "atom type", "atom type of the top-wall spheres"},
-      {"run.threads", &c.threads, "1", ">= 1", "threads of the force passes (records bit-identical for any count)"},
+      {"run.threads", &c.threads, "1", "1 to 32", "threads of the force passes (records bit-identical for any count)"},
       {"run.spin_us", &c.spin_us, "us", ">= 0 (0: sleep at once)", "how long a waiting thread spins before it sleeps"},
   };
 }
@@ -289,7 +289,7 @@ void validate(Config& c) {
   require(c.progress_seconds >= 0, "output.progress_seconds", ">= 0 s", c.progress_seconds);
   if (c.output.empty()) bad("output.file", "a path", "''");
   if (c.checkpoint.empty()) c.checkpoint = c.output + ".ckpt.h5";
-  if (c.threads < 1) bad("run.threads", ">= 1", std::to_string(c.threads));
+  if (c.threads < 1 || c.threads > 32) bad("run.threads", "1 to 32", std::to_string(c.threads));
   if (!(c.spin_us >= 0) || !std::isfinite(c.spin_us)) bad("run.spin_us", ">= 0 us", num(c.spin_us));
   if (c.start_format != "lammps" && c.start_format != "extxyz") bad("start.format", "lammps or extxyz", "'" + c.start_format + "'");
   if (c.start_units != "si" && c.start_units != "cgs") bad("start.units", "si or cgs", "'" + c.start_units + "'");

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "formats/checkpoint.h"
@@ -230,6 +231,22 @@ TEST(DryRun, BadConventionIsRefusedNamingTheOption) {
   const Result resume = shearsim("--resume x.ckpt.h5 --dry-run", dir);
   EXPECT_EQ(resume.rc, 2) << resume.err;
   EXPECT_NE(resume.err.find("--dry-run"), std::string::npos) << resume.err;
+}
+
+TEST(DryRun, ThreadAndWaitOptionsOutsideTheirRangeAreRefusedNamingThem) {
+  for (const auto& [opt, value, range] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"run.threads", "0", "1 to 32"}, {"run.threads", "33", "1 to 32"}, {"run.spin_us", "-1", ">= 0"}}) {
+    try {
+      cli_of({"--config", kPaper, "--" + opt + "=" + value});
+      FAIL() << opt << " = " << value << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(opt), std::string::npos) << m;
+      EXPECT_NE(m.find(value), std::string::npos) << m;
+      EXPECT_NE(m.find(range), std::string::npos) << m;
+    }
+  }
+  EXPECT_NO_THROW(cli_of({"--config", kPaper, "--run.threads=32", "--run.spin_us=0"}));
 }
 
 // ---------------------------------------------------------------------------------------
