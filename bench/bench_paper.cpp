@@ -281,8 +281,7 @@ std::unique_ptr<Engine> sheared_engine(const formats::CheckpointData& ck, const 
   e->kernel = kernel;
   e->adaptive_threads = !g_fixed_threads;
   restore_engine(*e, ck);
-  e->walls.bottom_vx = -0.5 * c.wall_speed;
-  e->walls.top_vx = 0.5 * c.wall_speed;
+  set_shearing(e->walls, c.wall_speed);
   return e;
 }
 
@@ -389,8 +388,7 @@ void write_lammps_state(const formats::CheckpointData& ck, const Config& c, cons
   Box box;
   Walls w;
   from_checkpoint(ck, p, box, w);
-  w.bottom_vx = -0.5 * c.wall_speed;
-  w.top_vx = 0.5 * c.wall_speed;
+  set_shearing(w, c.wall_speed);
   write_lammps_data(path, to_start_config(p, box, w, c.d), UnitSystem::si, "bench_paper state");
 }
 

@@ -56,6 +56,14 @@ struct Particles {
   bool is_top(std::size_t i) const { return i >= n_mobile + n_bottom; }
 };
 
+// Walls sliding apart at relative speed u along x (bottom -u/2, top +u/2), as in the shear
+// stage, with the top wall at rest in z.
+inline void set_shearing(Walls& w, double u) {
+  w.bottom_vx = -0.5 * u;
+  w.top_vx = 0.5 * u;
+  w.top_vz = 0;
+}
+
 // Gives every wall sphere its wall's velocity (walls do not rotate).
 inline void sync_wall_velocities(Particles& p, const Walls& w) {
   const std::size_t first_top = p.n_mobile + p.n_bottom;

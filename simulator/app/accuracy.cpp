@@ -73,9 +73,7 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const
   }
   e->n_threads = o.threads;
   restore_engine(*e, ck);
-  e->walls.top_vz = 0;
-  e->walls.bottom_vx = -0.5 * c.wall_speed;
-  e->walls.top_vx = 0.5 * c.wall_speed;
+  set_shearing(e->walls, c.wall_speed);
   const double z = e->walls.top_z;
   const auto n = static_cast<std::int64_t>(std::ceil(o.strain * z / (c.wall_speed * dt) - 1e-9));
   Config rc = c;

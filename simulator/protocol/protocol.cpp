@@ -93,9 +93,8 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
     if (law.model != engine->contact.model) engine = with_contact_law(*engine, law);
     Engine& e = *engine;
     e.dt = seg.dt;
+    set_shearing(e.walls, seg.wall_u);
     e.walls.top_vz = seg.top_vz;
-    e.walls.bottom_vx = -0.5 * seg.wall_u;
-    e.walls.top_vx = 0.5 * seg.wall_u;
     if (rs.segment_step == 0) rs.audit.segment_strain0 = rs.strain;
     const auto seg_start = clock::now();
     const std::int64_t seg_step0 = rs.segment_step;

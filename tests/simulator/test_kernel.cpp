@@ -81,9 +81,7 @@ std::unique_ptr<Engine> engine_from(const Prepared& s, const ContactParams& cp, 
   Box box;
   Walls w;
   from_checkpoint(s.ck, p, box, w);
-  w.bottom_vx = -0.5 * s.config.wall_speed;
-  w.top_vx = 0.5 * s.config.wall_speed;
-  w.top_vz = 0;
+  set_shearing(w, s.config.wall_speed);
   auto e = make_engine(std::move(p), box, w, s.config.dt, s.config.skin, s.config.max_overlap_ratio, cp);
   e->kernel = kernel;
   e->n_threads = n_threads;

@@ -72,9 +72,7 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   Walls w;
   from_checkpoint(ck, p, box, w);
   // Hand the state to LAMMPS, histories zero on both sides; walls move at -U/2 and +U/2.
-  w.bottom_vx = -0.5 * c.wall_speed;
-  w.top_vx = 0.5 * c.wall_speed;
-  w.top_vz = 0;
+  set_shearing(w, c.wall_speed);
   const StartConfig wrapped = to_start_config(p, box, w, c.d);
   std::vector<Vec3> x_start = p.x;
   write_lammps_data((dir / "start.data").string(), wrapped, UnitSystem::si, "parity test");
@@ -186,9 +184,7 @@ TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   const double d_wall = 2 * p.radius[p.n_mobile];
   for (std::size_t k = p.n_mobile; k < p.size(); ++k) ASSERT_EQ(2 * p.radius[k], d_wall) << "wall sphere " << k;
   const double wall_density = m / (std::numbers::pi / 6 * d_wall * d_wall * d_wall);
-  w.bottom_vx = -0.5 * c.wall_speed;
-  w.top_vx = 0.5 * c.wall_speed;
-  w.top_vz = 0;
+  set_shearing(w, c.wall_speed);
   const StartConfig wrapped = to_start_config(p, box, w, c.d, wall_density);
   std::vector<Vec3> x_start = p.x;
   write_lammps_data((dir / "start.data").string(), wrapped, UnitSystem::si, "damped parity test");
