@@ -55,6 +55,7 @@ class EngineImpl final : public Engine {
     }
     WorkerPool& pool = this->pool();
     pool.begin_step();
+    ++m_steps_since_plan;
     const bool rebuilt = drift_and_update_list(pool);
     if (do_tally)
       fast_forces<true, true>(p, list, m_table, dt, &m_s_sum, sink, tally);
@@ -171,8 +172,45 @@ class EngineImpl final : public Engine {
   // The thread plan of the engine's own table, remade with the table or the thread count.
   const ThreadPlan& plan(std::size_t nt) {
     if (m_table.built_from != list.n_builds() || m_table.n_pairs != list.n_pairs()) m_table.build(list, p);
-    if (m_plan.n_threads != nt || m_plan.built_from != m_table.built_from) m_plan.build(p, list, m_table, nt);
+    // remade with the table, and every kRebalanceSteps steps when the threads' paces differ
+    const bool stale = m_plan.n_threads != nt || m_plan.built_from != m_table.built_from;
+    if (stale || (nt > 1 && m_steps_since_plan >= kRebalanceSteps)) {
+      m_steps_since_plan = 0;
+      if (rebalance(nt) || stale) m_plan.build(p, list, m_table, nt);
+    }
     return m_plan;
+  }
+  static constexpr std::int64_t kRebalanceSteps = 1024;
+  std::int64_t m_steps_since_plan = 0;
+
+  // Moves each thread's share of the work towards its measured pace since the last plan:
+  // thread t did share[t] of the work in part_seconds[t], so its pace is share / seconds.
+  // Returns whether the shares changed (paces more than 5 % apart).
+  bool rebalance(std::size_t nt) {
+    WorkerPool& pool = this->pool();
+    const std::vector<double> sec = pool.part_seconds();
+    pool.reset_part_seconds();
+    if (m_plan.share.size() != nt || sec.size() != nt) {
+      m_plan.share.clear();
+      return true;
+    }
+    double total = 0;
+    for (double x : sec) total += x;
+    if (total < 1e-3) return false;  // too little to go by
+    std::vector<double> pace(nt);
+    double sum = 0, lo = 1e300, hi = 0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      sum += pace[t] = m_plan.share[t] / std::max(sec[t], 1e-9);
+      lo = std::min(lo, pace[t]);
+      hi = std::max(hi, pace[t]);
+    }
+    if (hi < 1.05 * lo) return false;
+    for (std::size_t t = 0; t < nt; ++t)
+      m_plan.share[t] = std::clamp(0.5 * m_plan.share[t] + 0.5 * pace[t] / sum, 0.1 / static_cast<double>(nt), 1.0);
+    double norm = 0;
+    for (double x : m_plan.share) norm += x;
+    for (double& x : m_plan.share) x /= norm;
+    return true;
   }
 
   Law m_law;

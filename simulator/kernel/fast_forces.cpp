@@ -80,11 +80,15 @@ void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTab
   mobile_begin.assign(nt + 1, n_mob);
   mobile_begin[0] = 0;
   blocks.assign(nt, {});
+  if (share.size() != nt) share.assign(nt, 1.0 / static_cast<double>(nt));
+  std::vector<double> upto(nt, 0.0);  // cumulative shares
+  double cum = 0;
+  for (std::size_t u = 0; u < nt; ++u) upto[u] = cum += share[u];
   double acc = 0;
   std::size_t t = 0;
   for (std::size_t b = 0; b < n_mob_blocks; ++b) {
     // move to the next thread once this one has its share
-    while (t + 1 < nt && acc >= total * static_cast<double>(t + 1) / static_cast<double>(nt)) {
+    while (t + 1 < nt && acc >= total * upto[t]) {
       ++t;
       mobile_begin[t] = b * kSphereBlock;
     }

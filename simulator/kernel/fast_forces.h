@@ -89,12 +89,15 @@ inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in
 // pairs (i, j) with i among them, and the blocks of spheres that hold them; the bottom wall's
 // blocks go to thread 0 and the top wall's to the last. With spheres numbered along z (start
 // files are), a thread's pairs and spheres then mostly stay in its own core's cache. The plan
-// never changes results: sums are per block, whoever does the block.
+// never changes results: sums are per block, whoever does the block. share[t] is thread t's
+// fraction of that work (equal when empty); the engine moves it towards what each thread
+// managed in the time it took (the calling thread also does the serial parts of a step).
 struct ThreadPlan {
   std::size_t n_threads = 0;
   std::int64_t built_from = -1;  // PairTable::built_from it was made for
   std::vector<std::size_t> mobile_begin;
   std::vector<std::vector<std::size_t>> blocks;
+  std::vector<double> share;
   void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
 };
 

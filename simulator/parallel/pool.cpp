@@ -36,6 +36,7 @@ bool spin_until(Pred pred, double spin_us) {
 
 WorkerPool::WorkerPool(int n_threads, double spin_us) : m_n_threads(n_threads < 1 ? 1 : n_threads), m_spin_us(spin_us) {
   if (m_n_threads > 32) m_n_threads = 32;  // the claim mask of per-thread passes
+  m_part_time.resize(static_cast<std::size_t>(m_n_threads));
   for (int k = 1; k < m_n_threads; ++k) m_workers.emplace_back([this, k] { worker_loop(static_cast<std::size_t>(k)); });
 }
 
@@ -59,7 +60,9 @@ void WorkerPool::worker_loop(std::size_t index) {
     if (!m_per_thread.load(std::memory_order_acquire)) {
       take_tasks(seen);
     } else if (claim_part(seen, index)) {
+      const double t0 = now_seconds();
       (*m_task.load(std::memory_order_relaxed))(index);
+      m_part_time[index].seconds += now_seconds() - t0;
       if (m_done.fetch_add(1, std::memory_order_seq_cst) + 1 == static_cast<std::size_t>(m_n_threads))
         m_waiting.wake();
     }
@@ -91,7 +94,10 @@ void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
   std::size_t mine = 0;
   for (std::size_t t = 0; t < nt; ++t)
     if (claim_part(pass, t)) {
+      const double t0 = now_seconds();
       part(t);
+      // a part taken over from a late thread counts as that thread's (it was its share)
+      m_part_time[t].seconds += now_seconds() - t0;
       ++mine;
     }
   const std::size_t all = nt;
@@ -134,6 +140,16 @@ void WorkerPool::run(std::size_t n_tasks, const std::function<void(std::size_t)>
   auto all_done = [&] { return m_done.load(std::memory_order_seq_cst) == n_tasks; };
   if (!spin_until(all_done, m_spin_us)) m_waiting.wait(all_done);
   m_work.store((static_cast<std::uint64_t>(pass) << 32) | kExhausted, std::memory_order_seq_cst);
+}
+
+std::vector<double> WorkerPool::part_seconds() const {
+  std::vector<double> s;
+  for (const PartTime& p : m_part_time) s.push_back(p.seconds);
+  return s;
+}
+
+void WorkerPool::reset_part_seconds() {
+  for (PartTime& p : m_part_time) p.seconds = 0;
 }
 
 void WorkerPool::begin_step() {

@@ -71,6 +71,11 @@ class WorkerPool {
   // thread has not started it when the caller is done with its own is done by the caller.
   void run_per_thread(const std::function<void(std::size_t)>& part);
 
+  // Seconds each thread spent in its parts of per-thread passes run on all threads, since the
+  // last reset (for balancing the parts; see ThreadPlan).
+  std::vector<double> part_seconds() const;
+  void reset_part_seconds();
+
   // A step's passes use all threads or the calling thread alone, as chosen at begin_step.
   void begin_step();
   void end_step(bool plain);
@@ -103,6 +108,10 @@ class WorkerPool {
   // Per-thread passes: (pass number << 32) | bit mask of the parts claimed.
   std::atomic<bool> m_per_thread{false};
   std::atomic<std::uint64_t> m_claimed{0};
+  struct alignas(64) PartTime {
+    double seconds = 0;
+  };
+  std::vector<PartTime> m_part_time;  // one cache line per thread
   std::atomic<bool> m_stop{false};
   Sleeper m_idle;     // workers waiting for a pass
   Sleeper m_waiting;  // the caller waiting for the pass to end
