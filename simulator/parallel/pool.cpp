@@ -1,5 +1,6 @@
 #include "simulator/parallel/pool.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace sim {
@@ -157,7 +158,7 @@ void WorkerPool::begin_step() {
     m_serial_step = true;
     return;
   }
-  const std::int64_t phase = m_step % kPeriod;
+  const std::int64_t phase = m_step;
   if (!m_adaptive)
     m_serial_step = false;
   else if (phase < kProbe)
@@ -171,7 +172,7 @@ void WorkerPool::begin_step() {
 
 void WorkerPool::end_step(bool plain) {
   const double dt = now_seconds() - m_step_start;
-  const std::int64_t phase = m_step % kPeriod;
+  const std::int64_t phase = m_step;
   if (m_adaptive && phase < 2 * kProbe) {
     // plain steps (k = 0) are compared when both probes had some, else all steps (k = 1)
     for (int k = 0; k < 2; ++k) {
@@ -182,16 +183,21 @@ void WorkerPool::end_step(bool plain) {
   }
   if (phase == 2 * kProbe - 1) {
     const int k = (m_count_serial[0] > 0 && m_count_parallel[0] > 0) ? 0 : 1;
-    if (m_count_serial[k] > 0 && m_count_parallel[k] > 0)
+    if (m_count_serial[k] > 0 && m_count_parallel[k] > 0) {
       m_prefer_serial = m_time_serial[k] / static_cast<double>(m_count_serial[k]) <
                         m_time_parallel[k] / static_cast<double>(m_count_parallel[k]);
+      m_next_period = m_prefer_serial ? std::min(2 * m_period, kMaxPeriod) : kPeriod;
+    }
     for (int u = 0; u < 2; ++u) {
       m_time_serial[u] = m_time_parallel[u] = 0;
       m_count_serial[u] = m_count_parallel[u] = 0;
     }
   }
   (m_serial_step ? m_steps_serial : m_steps_parallel)++;
-  ++m_step;
+  if (++m_step >= m_period) {
+    m_step = 0;
+    m_period = m_next_period;
+  }
 }
 
 }  // namespace sim

@@ -16,7 +16,9 @@
 // start of every period of kPeriod steps it runs kProbe steps on the calling thread alone and
 // kProbe steps with all threads, and for the rest of the period keeps whichever had the
 // smaller mean time per step (of the steps the engine calls plain, without a list build or
-// statistics, when both probes had some; else of all steps). Since results do not depend on the thread count, switching costs nothing in
+// statistics, when both probes had some; else of all steps). Each time the calling thread
+// alone wins, the next period is twice as long (up to kMaxPeriod), so that sustained
+// contention costs little probing; a win of all threads goes back to kPeriod. Since results do not depend on the thread count, switching costs nothing in
 // reproducibility.
 #pragma once
 
@@ -86,6 +88,7 @@ class WorkerPool {
   void set_adaptive(bool on) { m_adaptive = on; }
 
   static constexpr std::int64_t kPeriod = 2048;
+  static constexpr std::int64_t kMaxPeriod = 32768;
   static constexpr std::int64_t kProbe = 64;
 
  private:
@@ -117,7 +120,8 @@ class WorkerPool {
   Sleeper m_waiting;  // the caller waiting for the pass to end
   // adaptive choice between all threads and the calling thread alone
   bool m_serial_step = false;  // this step runs on the calling thread alone
-  std::int64_t m_step = 0;     // steps begun
+  std::int64_t m_step = 0;     // steps begun in the current period
+  std::int64_t m_period = kPeriod, m_next_period = kPeriod;
   std::int64_t m_steps_parallel = 0, m_steps_serial = 0;
   // seconds and counts of the probe steps of this period: [0] plain steps, [1] all steps
   double m_time_parallel[2] = {0, 0}, m_time_serial[2] = {0, 0};

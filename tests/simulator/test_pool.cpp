@@ -67,7 +67,9 @@ TEST(WorkerPool, AdaptiveModeProbesBothAndCountsEveryStep) {
   }
   EXPECT_EQ(work.load(), 4 * steps);
   EXPECT_EQ(pool.steps_serial() + pool.steps_parallel(), steps);
-  // each period starts with kProbe steps on the calling thread and kProbe on all threads
-  EXPECT_GE(pool.steps_serial(), 3 * WorkerPool::kProbe);
-  EXPECT_GE(pool.steps_parallel(), 3 * WorkerPool::kProbe);
+  // each period starts with kProbe steps on the calling thread and kProbe on all threads; a
+  // period is kPeriod steps, or twice the last one after the calling thread alone won, so
+  // 3 kPeriod steps hold at least two periods' starts
+  EXPECT_GE(pool.steps_serial(), 2 * WorkerPool::kProbe);
+  EXPECT_GE(pool.steps_parallel(), 2 * WorkerPool::kProbe);
 }
