@@ -139,7 +139,7 @@ class EngineImpl final : public Engine {
   template <bool kTally, bool kKick>
   void fast_forces(Particles& pp, VerletList& l, PairTable& table, double dt_history, std::vector<double>* s_sum,
                    ContactSink* sink, StepTally& t) {
-    if (table.built_from != l.n_builds() || table.n_pairs != l.n_pairs()) table.build(l, pp);
+    if (table.built_from != l.n_builds() || table.n_pairs != l.n_pairs()) table.build(l, pp, box);
     WorkerPool& pool = this->pool();
     const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
     const ThreadPlan& plan = &table == &m_table ? this->plan(nt) : m_spare_plan;
@@ -171,7 +171,7 @@ class EngineImpl final : public Engine {
 
   // The thread plan of the engine's own table, remade with the table or the thread count.
   const ThreadPlan& plan(std::size_t nt) {
-    if (m_table.built_from != list.n_builds() || m_table.n_pairs != list.n_pairs()) m_table.build(list, p);
+    if (m_table.built_from != list.n_builds() || m_table.n_pairs != list.n_pairs()) m_table.build(list, p, box);
     // remade with the table, and every kRebalanceSteps steps when the threads' paces differ
     const bool stale = m_plan.n_threads != nt || m_plan.built_from != m_table.built_from;
     if (stale || (nt > 1 && m_steps_since_plan >= kRebalanceSteps)) {

@@ -1,5 +1,6 @@
 #include "simulator/kernel/fast_forces.h"
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -19,8 +20,10 @@ PairTable& PairTable::operator=(const PairTable& o) {
   n_pairs = o.n_pairs;
   i = o.i;
   j = o.j;
-  sx = o.sx;
-  sy = o.sy;
+  cx = o.cx;
+  cy = o.cy;
+  lx = o.lx;
+  ly = o.ly;
   j_begin = o.j_begin;
   j_pairs = o.j_pairs;
   xi_next = o.xi_next;
@@ -31,18 +34,25 @@ PairTable& PairTable::operator=(const PairTable& o) {
   return *this;
 }
 
-void PairTable::build(const VerletList& list, const Particles& p) {
+void PairTable::build(const VerletList& list, const Particles& p, const Box& box) {
+  lx = box.lx;
+  ly = box.ly;
   const std::size_t n = p.size();
   n_pairs = list.n_pairs();
   i.resize(n_pairs);
   j.assign(list.m_j.begin(), list.m_j.end());
-  sx.resize(n_pairs);
-  sy.resize(n_pairs);
+  cx.resize(n_pairs);
+  cy.resize(n_pairs);
   for (std::size_t a = 0; a + 1 < list.m_begin.size(); ++a)
     for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
       i[k] = static_cast<std::uint32_t>(a);
-      sx[k] = list.m_shift[k].x();
-      sy[k] = list.m_shift[k].y();
+      // the list's shift is -X0 round(dx / X0): recover the integer, and check it gives the
+      // same double back (it must: the kernel recomputes the shift from it)
+      const double qx = std::round(-list.m_shift[k].x() / lx), qy = std::round(-list.m_shift[k].y() / ly);
+      cx[k] = static_cast<std::int32_t>(qx);
+      cy[k] = static_cast<std::int32_t>(qy);
+      if (-lx * qx != list.m_shift[k].x() || -ly * qy != list.m_shift[k].y())
+        throw std::logic_error("pair table: a periodic shift is not a whole number of box spans");
     }
   // incidence of the second spheres, by a counting sort that keeps pair order
   j_begin.assign(n + 1, 0);

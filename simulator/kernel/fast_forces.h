@@ -38,7 +38,10 @@ struct PairTable {
   std::int64_t built_from = -1;  // VerletList::n_builds() of the list this table was made from
   std::size_t n_pairs = 0;
   std::vector<std::uint32_t> i, j;                    // the pair's spheres (i mobile, i < j)
-  std::vector<double> sx, sy;                          // periodic shift of r_i - r_j (z: none)
+  // Periodic image of the pair: r_i - r_j + (-X0 cx, -Y0 cy, 0) is the minimum image, the
+  // same shift the list stores (-X0 round(dx / X0)), as two integers instead of two doubles.
+  std::vector<std::int32_t> cx, cy;
+  double lx = 0, ly = 0;
   // The pairs in which sphere a is the second sphere: j_pairs[j_begin[a] .. j_begin[a+1]),
   // in increasing i (so in increasing pair index).
   std::vector<std::uint32_t> j_begin, j_pairs;
@@ -69,7 +72,7 @@ struct PairTable {
   PairTable& operator=(const PairTable& o);
 
   // Rebuilds the constants and the incidence from the list (after every list build).
-  void build(const VerletList& list, const Particles& p);
+  void build(const VerletList& list, const Particles& p, const Box& box);
 };
 
 // Sums of one block of spheres: the step's statistics (StepTally, combined with merge_tally)
@@ -111,8 +114,9 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   const double* __restrict w = p.w.data()->data();
   const std::uint32_t* __restrict pi = pt.i.data();
   const std::uint32_t* __restrict pj = pt.j.data();
-  const double* __restrict sx = pt.sx.data();
-  const double* __restrict sy = pt.sy.data();
+  const std::int32_t* __restrict cx = pt.cx.data();
+  const std::int32_t* __restrict cy = pt.cy.data();
+  const double m_lx = -pt.lx, m_ly = -pt.ly;
   // radii from the spheres (a few kB, always in cache) rather than per-pair copies: the pass
   // is bound by memory traffic more than by arithmetic
   const double* __restrict radius = p.radius.data();
@@ -131,8 +135,8 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
 #pragma GCC ivdep
   for (std::size_t k = k0; k < k1; ++k) {
     const std::int32_t a = 3 * static_cast<std::int32_t>(pi[k]), b = 3 * static_cast<std::int32_t>(pj[k]);
-    const double dx = x[a] - x[b] + sx[k];
-    const double dy = x[a + 1] - x[b + 1] + sy[k];
+    const double dx = x[a] - x[b] + m_lx * static_cast<double>(cx[k]);
+    const double dy = x[a + 1] - x[b + 1] + m_ly * static_cast<double>(cy[k]);
     const double dz = x[a + 2] - x[b + 2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     const double ri = radius[pi[k]], rj = radius[pj[k]];
