@@ -44,7 +44,6 @@ endif()
 require_pkg(FFTW3_FOUND "FFTW3" "libfftw3-dev")
 find_package(GTest QUIET)
 require_pkg(GTest_FOUND "GoogleTest" "libgtest-dev")
-find_package(OpenMP QUIET COMPONENTS CXX)
 
 # Code version stored in every record, checkpoint and catalog: generated at build time
 # (code_version.h), so it names the commit actually built.

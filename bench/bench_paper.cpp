@@ -213,12 +213,7 @@ void print_context(int argc, char** argv, const Options& o) {
   std::printf("# command: %s\n", command_line(argc, argv).c_str());
   std::printf("# cpu: %s, %ld logical CPUs online, load average %s\n", cpu.empty() ? "unknown" : cpu.c_str(),
               sysconf(_SC_NPROCESSORS_ONLN), load_average().c_str());
-#ifdef _OPENMP
-  const char* openmp = "on";
-#else
-  const char* openmp = "off (thread counts other than 1 are skipped)";
-#endif
-  std::printf("# build: %s, %s, flags '%s', OpenMP %s\n", BENCH_COMPILER, BENCH_BUILD_TYPE, BENCH_CXX_FLAGS, openmp);
+  std::printf("# build: %s, %s, flags '%s'\n", BENCH_COMPILER, BENCH_BUILD_TYPE, BENCH_CXX_FLAGS);
 #ifdef SHEARSIM_CH_ONLY
   std::printf("# build has SHEARSIM_CH_ONLY: CH alone\n");
 #endif
@@ -690,9 +685,6 @@ void check_identity(const formats::CheckpointData& ck, const Config& c, std::vec
   threads.push_back(3);
   std::sort(threads.begin(), threads.end());
   threads.erase(std::unique(threads.begin(), threads.end()), threads.end());
-#ifndef _OPENMP
-  threads = {1};
-#endif
   std::printf(
       "\nrecord identity: %ld steps from the prepared state (tallied every %ldth), fast kernel, bit for bit\n"
       "(memcmp) against %d thread(s): x, v, w, f, t, f_damp, f_tang, neighbour list, tangential histories\n"
@@ -731,17 +723,6 @@ void prepare_state(const std::string& state) {
   run_simulation(parse_command_line(static_cast<int>(av.size()), av.data()));
 }
 
-// Our threads / LAMMPS's ranks that this build can time.
-std::vector<int> usable_thread_counts(const std::vector<int>& threads) {
-  std::vector<int> out;
-  for (int nt : threads) {
-#ifndef _OPENMP
-    if (nt != 1) continue;
-#endif
-    out.push_back(nt);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -761,7 +742,7 @@ int main(int argc, char** argv) {
     }
     const std::size_t n_mobile = static_cast<std::size_t>(ck.n_mobile);
     const long block = o.steps / o.repeats;
-    const std::vector<int> threads = usable_thread_counts(o.threads);
+    const std::vector<int>& threads = o.threads;
     std::printf(
         "# paper scene (%s) phi = %.3f, %zu mobile spheres, dt = %g s, skin = %g m;\n"
         "# %ld steps per case in %ld block(s) of %ld, the fastest block counts\n",

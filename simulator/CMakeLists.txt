@@ -15,9 +15,6 @@ target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_option
 target_compile_definitions(simcore PUBLIC SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(simcore PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(simcore code_version)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(simcore PUBLIC OpenMP::OpenMP_CXX)
-endif()
 
 # Leave-out check (bench/leave_out.sh): a build with only the Coulomb law compiled in.
 option(SHEARSIM_CH_ONLY "compile only the CH contact law (for the leave-out benchmark)" OFF)

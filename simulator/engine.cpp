@@ -28,7 +28,7 @@ class EngineImpl final : public Engine {
     sync_wall_velocities(p, walls);
     list.build(p, box);
     if (kernel == Kernel::reference) {
-      compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+      compute_forces<true>(m_law, p, list, 0.0, tally, nullptr, m_s_sum);
       check_finite();
     } else {
       fast_forces<true, false>(p, list, m_table, 0.0, &m_s_sum, nullptr, tally);
@@ -42,9 +42,9 @@ class EngineImpl final : public Engine {
       move_walls(p, walls, dt);
       if (list.needs_rebuild(p)) list.build(p, box);
       if (do_tally)
-        compute_forces<true>(m_law, p, list, dt, tally, sink, m_s_sum, &m_scratch, n_threads);
+        compute_forces<true>(m_law, p, list, dt, tally, sink, m_s_sum);
       else
-        compute_forces<false>(m_law, p, list, dt, tally, nullptr, m_s_sum, &m_scratch, n_threads);
+        compute_forces<false>(m_law, p, list, dt, tally, nullptr, m_s_sum);
       ++step_count;
       time += dt;
       check_finite();
@@ -73,7 +73,7 @@ class EngineImpl final : public Engine {
     VerletList l = list;
     std::vector<double> s_sum;
     if (kernel == Kernel::reference) {
-      compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum, &m_scratch, n_threads);
+      compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum);
       return;
     }
     PairTable table;
@@ -214,7 +214,6 @@ class EngineImpl final : public Engine {
   }
 
   Law m_law;
-  ForceScratch m_scratch;
   PairTable m_table;
   ThreadPlan m_plan, m_spare_plan;
   std::vector<BlockSums> m_blocks;

@@ -6,7 +6,8 @@
 // history and add nothing, so sums run over touching pairs in a fixed order. Forces on wall
 // spheres are accumulated too: they are the wall loads. kTally adds the per-sample statistics;
 // a non-null sink receives every contact (snapshot steps only). Plain arrays, no allocation,
-// no virtual calls, no look-ups inside the loop. Optional OpenMP threads (compute_forces).
+// no virtual calls, no look-ups inside the loop. One thread: this is the reference kernel that
+// the production kernel (kernel/fast_forces.h) is tested against.
 #pragma once
 
 #include <algorithm>
@@ -18,9 +19,6 @@
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/state.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace sim {
 
@@ -49,13 +47,6 @@ struct ContactSink {
   }
 };
 
-// Per-thread force buffers of the threaded force loop (kept between steps).
-struct ForceScratch {
-  std::vector<std::vector<Vec3>> f, t, fd, ft;
-  std::vector<std::vector<double>> s;  // per-sphere sums of sqrt(delta R_ij), tally steps
-  std::vector<StepTally> tally;
-  std::vector<ContactSink> sink;
-};
 
 // The pairs of mobile spheres [i_begin, i_end), adding into f and t (the particles' own arrays,
 // or one thread's buffers). dt_history is the step used for the spring increment: dt in a
@@ -176,24 +167,13 @@ inline void merge_tally(StepTally& into, const StepTally& a) {
   into.sum_mu += a.sum_mu;
 }
 
-// First mobile index of thread th of nt. In a half list sphere i holds the pairs with j > i,
-// about (n - i) of them for randomly numbered spheres, so equal work needs the cuts at
-// n (1 - sqrt(1 - th/nt)). The cuts depend on n and nt only, never on the list.
-inline std::size_t thread_range_begin(std::size_t n, std::size_t th, std::size_t nt) {
-  if (th >= nt) return n;
-  const double frac = 1.0 - std::sqrt(1.0 - static_cast<double>(th) / static_cast<double>(nt));
-  return std::min(n, static_cast<std::size_t>(frac * static_cast<double>(n)));
-}
 
-// All contact forces. With n_threads > 1 (OpenMP) the mobile spheres are cut into index
-// ranges of about equal work, one per thread, each adding into its own buffers, which are then
-// summed in thread order: the result depends on the thread count but not on the skin, the
-// list or timing.
-// On tally steps s_sum (resized to the sphere count) receives each sphere's sum of
-// sqrt(delta R_ij) over its contacts.
+// All contact forces, pairs in list order (i ascending, then j): the result does not depend
+// on the skin, the list or timing. On tally steps s_sum (resized to the sphere count)
+// receives each sphere's sum of sqrt(delta R_ij) over its contacts.
 template <bool kTally, class Law>
 void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_history, StepTally& tally,
-                    ContactSink* sink, std::vector<double>& s_sum, ForceScratch* scratch = nullptr, int n_threads = 1) {
+                    ContactSink* sink, std::vector<double>& s_sum) {
   const std::size_t n = p.size();
   for (std::size_t k = 0; k < n; ++k) {
     p.f[k].setZero();
@@ -203,79 +183,8 @@ void compute_forces(const Law& law, Particles& p, VerletList& list, double dt_hi
   }
   if constexpr (kTally) s_sum.assign(n, 0.0);
   tally = StepTally{};
-  if (n_threads <= 1 || scratch == nullptr) {
-    pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), p.f_damp.data(),
-                        p.f_tang.data(), s_sum.data(), tally, sink);
-    return;
-  }
-  const auto nt = static_cast<std::size_t>(n_threads);
-  scratch->f.resize(nt);
-  scratch->t.resize(nt);
-  scratch->fd.resize(nt);
-  scratch->ft.resize(nt);
-  scratch->s.resize(nt);
-  scratch->tally.assign(nt, StepTally{});
-  scratch->sink.resize(nt);
-#pragma omp parallel num_threads(n_threads)
-  {
-#ifdef _OPENMP
-    const std::size_t th = static_cast<std::size_t>(omp_get_thread_num());
-#else
-    const std::size_t th = 0;
-#endif
-    auto& fb = scratch->f[th];
-    auto& tb = scratch->t[th];
-    auto& fdb = scratch->fd[th];
-    auto& ftb = scratch->ft[th];
-    fb.assign(n, Vec3::Zero());
-    tb.assign(n, Vec3::Zero());
-    fdb.assign(n, Vec3::Zero());
-    ftb.assign(n, Vec3::Zero());
-    const std::size_t lo = thread_range_begin(p.n_mobile, th, nt), hi = thread_range_begin(p.n_mobile, th + 1, nt);
-    ContactSink* my_sink = nullptr;
-    if (sink) {
-      scratch->sink[th].clear();
-      my_sink = &scratch->sink[th];
-    }
-    auto& sb = scratch->s[th];
-    if constexpr (kTally) sb.assign(n, 0.0);
-    pair_forces<kTally>(law, p, list, dt_history, lo, hi, fb.data(), tb.data(), fdb.data(), ftb.data(), sb.data(),
-                        scratch->tally[th], my_sink);
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      Vec3 fs = Vec3::Zero(), ts = Vec3::Zero(), fds = Vec3::Zero(), fts = Vec3::Zero();
-      for (std::size_t u = 0; u < nt; ++u) {
-        fs += scratch->f[u][k];
-        ts += scratch->t[u][k];
-        fds += scratch->fd[u][k];
-        fts += scratch->ft[u][k];
-      }
-      p.f[k] = fs;
-      p.t[k] = ts;
-      p.f_damp[k] = fds;
-      p.f_tang[k] = fts;
-      if constexpr (kTally) {
-        double ss = 0;
-        for (std::size_t u = 0; u < nt; ++u) ss += scratch->s[u][k];
-        s_sum[k] = ss;
-      }
-    }
-  }
-  for (std::size_t u = 0; u < nt; ++u) {
-    merge_tally(tally, scratch->tally[u]);
-    if (sink) {
-      const ContactSink& s = scratch->sink[u];
-      sink->i.insert(sink->i.end(), s.i.begin(), s.i.end());
-      sink->j.insert(sink->j.end(), s.j.begin(), s.j.end());
-      sink->delta.insert(sink->delta.end(), s.delta.begin(), s.delta.end());
-      sink->f_n.insert(sink->f_n.end(), s.f_n.begin(), s.f_n.end());
-      sink->f_t.insert(sink->f_t.end(), s.f_t.begin(), s.f_t.end());
-      sink->xi.insert(sink->xi.end(), s.xi.begin(), s.xi.end());
-      sink->e_n.insert(sink->e_n.end(), s.e_n.begin(), s.e_n.end());
-      sink->sliding.insert(sink->sliding.end(), s.sliding.begin(), s.sliding.end());
-    }
-  }
+  pair_forces<kTally>(law, p, list, dt_history, 0, p.n_mobile, p.f.data(), p.t.data(), p.f_damp.data(),
+                      p.f_tang.data(), s_sum.data(), tally, sink);
 }
 
 }  // namespace sim
