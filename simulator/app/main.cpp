@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
                  s.tangential_other, s.config.output.c_str(),
                  s.config.checkpoint.c_str());
     if (s.config.threads > 1 && s.steps_all_threads + s.steps_one_thread > 0)
-      std::fprintf(stderr, "shearsim: %d threads; %.1f %% of the last stage's steps ran on one thread (faster then: "
-                   "another process held a core)\n", s.config.threads,
+      std::fprintf(stderr, "shearsim: %d threads; %.1f %% of the last stage's steps ran on one thread (one thread "
+                   "was faster then: a small scene, or another process holding a core)\n", s.config.threads,
                    100.0 * static_cast<double>(s.steps_one_thread) /
                        static_cast<double>(s.steps_all_threads + s.steps_one_thread));
     if (s.shear_samples > 0) {
