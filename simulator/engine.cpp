@@ -105,7 +105,7 @@ class EngineImpl final : public Engine {
     const std::size_t first_top = n_mob + p.n_bottom;
     pool.run_per_thread([&](std::size_t th) {
       double moved = 0;
-      for (std::size_t a = plan.mobile_begin[th]; a < plan.mobile_begin[th + 1]; ++a) {
+      for (std::size_t a = plan.pair_begin[th]; a < plan.pair_begin[th + 1]; ++a) {
         p.v[a] += (h * p.inv_mass[a]) * p.f[a];
         p.x[a] += dt * p.v[a];
         p.w[a] += (h * p.inv_inertia[a]) * p.t[a];
@@ -145,9 +145,9 @@ class EngineImpl final : public Engine {
     const ThreadPlan& plan = &table == &m_table ? this->plan(nt) : m_spare_plan;
     if (&table != &m_table) m_spare_plan.build(pp, l, table, nt);
     pool.run_per_thread([&](std::size_t th) {
-      const std::size_t k0 = l.m_begin[plan.mobile_begin[th]], k1 = l.m_begin[plan.mobile_begin[th + 1]];
+      const std::size_t k0 = l.m_begin[plan.pair_begin[th]], k1 = l.m_begin[plan.pair_begin[th + 1]];
       pair_pass<kTally>(m_law, pp, l, table, dt_history, k0, k1);
-    });
+    }, kSlotPairs);
     if constexpr (Law::has_history) l.m_xi.swap(table.xi_next);
     const std::size_t n = pp.size();
     m_blocks.resize((n + kSphereBlock - 1) / kSphereBlock);
@@ -157,7 +157,7 @@ class EngineImpl final : public Engine {
       for (std::size_t b : plan.blocks[th])
         gather<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
                               m_blocks[b]);
-    });
+    }, kSlotSpheres);
     BlockSums sum;
     for (const BlockSums& b : m_blocks) add_block(sum, b);
     t = sum.tally;  // (the statistics of tally steps stay zero on the others)
@@ -183,15 +183,19 @@ class EngineImpl final : public Engine {
   static constexpr std::int64_t kRebalanceSteps = 1024;
   std::int64_t m_steps_since_plan = 0;
 
-  // Moves each thread's share of the work towards its measured pace since the last plan:
-  // thread t did share[t] of the work in part_seconds[t], so its pace is share / seconds.
-  // Returns whether the shares changed (paces more than 5 % apart).
+  // Moves each thread's shares of the two passes' work towards its measured pace since the
+  // last plan: thread t did share[t] of a pass's work in its part_seconds, so its pace is
+  // share / seconds. Returns whether a share changed (paces more than 5 % apart).
   bool rebalance(std::size_t nt) {
     WorkerPool& pool = this->pool();
-    const std::vector<double> sec = pool.part_seconds();
+    const bool moved_pairs = rebalance_one(m_plan.pair_share, pool.part_seconds(kSlotPairs), nt);
+    const bool moved_spheres = rebalance_one(m_plan.gather_share, pool.part_seconds(kSlotSpheres), nt);
     pool.reset_part_seconds();
-    if (m_plan.share.size() != nt || sec.size() != nt) {
-      m_plan.share.clear();
+    return moved_pairs || moved_spheres;
+  }
+  static bool rebalance_one(std::vector<double>& share, const std::vector<double>& sec, std::size_t nt) {
+    if (share.size() != nt || sec.size() != nt) {
+      share.clear();
       return true;
     }
     double total = 0;
@@ -200,18 +204,20 @@ class EngineImpl final : public Engine {
     std::vector<double> pace(nt);
     double sum = 0, lo = 1e300, hi = 0;
     for (std::size_t t = 0; t < nt; ++t) {
-      sum += pace[t] = m_plan.share[t] / std::max(sec[t], 1e-9);
+      sum += pace[t] = share[t] / std::max(sec[t], 1e-9);
       lo = std::min(lo, pace[t]);
       hi = std::max(hi, pace[t]);
     }
     if (hi < 1.05 * lo) return false;
     for (std::size_t t = 0; t < nt; ++t)
-      m_plan.share[t] = std::clamp(0.5 * m_plan.share[t] + 0.5 * pace[t] / sum, 0.1 / static_cast<double>(nt), 1.0);
+      share[t] = std::clamp(0.5 * share[t] + 0.5 * pace[t] / sum, 0.1 / static_cast<double>(nt), 1.0);
     double norm = 0;
-    for (double x : m_plan.share) norm += x;
-    for (double& x : m_plan.share) x /= norm;
+    for (double x : share) norm += x;
+    for (double& x : share) x /= norm;
     return true;
   }
+  // time slots of the pool: the drift and the pair pass (one split), the sphere pass
+  static constexpr int kSlotPairs = 0, kSlotSpheres = 1;
 
   Law m_law;
   PairTable m_table;

@@ -1,5 +1,6 @@
 #include "simulator/kernel/fast_forces.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -73,39 +74,51 @@ void PairTable::build(const VerletList& list, const Particles& p, const Box& box
 
 namespace sim {
 
+namespace {
+// Cuts [0, n) into nt ranges whose summed cost follows the shares, at multiples of `grain`
+// (the last range ends at n); returns the nt + 1 boundaries.
+std::vector<std::size_t> cut_by_share(const std::vector<double>& cost, std::size_t n, std::size_t grain,
+                                      const std::vector<double>& share) {
+  const std::size_t nt = share.size();
+  double total = 0;
+  for (double c : cost) total += c;
+  std::vector<std::size_t> begin(nt + 1, n);
+  begin[0] = 0;
+  double acc = 0, upto = share[0];
+  std::size_t t = 0;
+  for (std::size_t g = 0; g < cost.size(); ++g) {
+    while (t + 1 < nt && acc >= total * upto) {
+      ++t;
+      begin[t] = std::min(n, g * grain);
+      upto += share[t];
+    }
+    acc += cost[g];
+  }
+  return begin;
+}
+}  // namespace
+
 void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t nt) {
   n_threads = nt;
   built_from = pt.built_from;
   const std::size_t n = p.size(), n_mob = p.n_mobile;
   const std::size_t n_blocks = (n + kSphereBlock - 1) / kSphereBlock;
   const std::size_t n_mob_blocks = (n_mob + kSphereBlock - 1) / kSphereBlock;
-  // work of each block of mobile spheres
-  std::vector<double> cost(n_mob_blocks, 0.0);
-  double total = 0;
-  for (std::size_t a = 0; a < n_mob; ++a) {
-    const double c = 2.0 * (list.m_begin[a + 1] - list.m_begin[a]) + (pt.j_begin[a + 1] - pt.j_begin[a]) + 1.0;
-    cost[a / kSphereBlock] += c;
-    total += c;
-  }
-  mobile_begin.assign(nt + 1, n_mob);
-  mobile_begin[0] = 0;
+  if (pair_share.size() != nt) pair_share.assign(nt, 1.0 / static_cast<double>(nt));
+  if (gather_share.size() != nt) gather_share.assign(nt, 1.0 / static_cast<double>(nt));
+  // pair pass and drift: per sphere, its own pairs (and its drift)
+  std::vector<double> pair_cost(n_mob);
+  for (std::size_t a = 0; a < n_mob; ++a) pair_cost[a] = (list.m_begin[a + 1] - list.m_begin[a]) + 0.2;
+  pair_begin = cut_by_share(pair_cost, n_mob, 1, pair_share);
+  // sphere pass: per block of mobile spheres, its own and incident pairs (and its spheres)
+  std::vector<double> block_cost(n_mob_blocks, 0.0);
+  for (std::size_t a = 0; a < n_mob; ++a)
+    block_cost[a / kSphereBlock] +=
+        (list.m_begin[a + 1] - list.m_begin[a]) + (pt.j_begin[a + 1] - pt.j_begin[a]) + 1.0;
+  const std::vector<std::size_t> block_begin = cut_by_share(block_cost, n_mob_blocks, 1, gather_share);
   blocks.assign(nt, {});
-  if (share.size() != nt) share.assign(nt, 1.0 / static_cast<double>(nt));
-  std::vector<double> upto(nt, 0.0);  // cumulative shares
-  double cum = 0;
-  for (std::size_t u = 0; u < nt; ++u) upto[u] = cum += share[u];
-  double acc = 0;
-  std::size_t t = 0;
-  for (std::size_t b = 0; b < n_mob_blocks; ++b) {
-    // move to the next thread once this one has its share
-    while (t + 1 < nt && acc >= total * upto[t]) {
-      ++t;
-      mobile_begin[t] = b * kSphereBlock;
-    }
-    blocks[t].push_back(b);
-    acc += cost[b];
-  }
-  for (std::size_t u = t + 1; u < nt; ++u) mobile_begin[u] = n_mob;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t b = block_begin[t]; b < block_begin[t + 1]; ++b) blocks[t].push_back(b);
   const std::size_t first_top = n_mob + p.n_bottom;
   for (std::size_t b = n_mob_blocks; b < n_blocks; ++b) blocks[b * kSphereBlock < first_top ? 0 : nt - 1].push_back(b);
 }

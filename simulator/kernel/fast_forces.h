@@ -86,21 +86,21 @@ struct BlockSums {
 
 inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in the sphere pass
 
-// Which spheres, pairs and blocks each thread does. Thread t owns the mobile spheres
-// [mobile_begin[t], mobile_begin[t+1]) (cut at block boundaries so that the work of the pair
-// and sphere passes, 2 per own pair + 1 per incident pair, is about equal), their drift, the
-// pairs (i, j) with i among them, and the blocks of spheres that hold them; the bottom wall's
-// blocks go to thread 0 and the top wall's to the last. With spheres numbered along z (start
-// files are), a thread's pairs and spheres then mostly stay in its own core's cache. The plan
-// never changes results: sums are per block, whoever does the block. share[t] is thread t's
-// fraction of that work (equal when empty); the engine moves it towards what each thread
-// managed in the time it took (the calling thread also does the serial parts of a step).
+// Which spheres, pairs and blocks each thread does. Thread t drifts the mobile spheres
+// [pair_begin[t], pair_begin[t+1]) and computes their pairs (i, j) with i among them; in the
+// sphere pass it does blocks[t], contiguous blocks of mobile spheres around the same range,
+// plus the bottom wall's blocks (thread 0) or the top wall's (the last thread). Each split
+// is cut so that its pass's work (own pairs; own plus incident pairs) follows the shares,
+// which the engine moves towards each thread's measured pace per pass (the calling thread
+// also does a step's serial parts). With spheres numbered along z (generated scenes are),
+// a thread's pairs and spheres then mostly stay in its own core's cache. The plan never
+// changes results: sums are per block, whoever does the block.
 struct ThreadPlan {
   std::size_t n_threads = 0;
   std::int64_t built_from = -1;  // PairTable::built_from it was made for
-  std::vector<std::size_t> mobile_begin;
+  std::vector<std::size_t> pair_begin;
   std::vector<std::vector<std::size_t>> blocks;
-  std::vector<double> share;
+  std::vector<double> pair_share, gather_share;  // fractions of each pass's work (equal when empty)
   void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
 };
 

@@ -63,7 +63,7 @@ void WorkerPool::worker_loop(std::size_t index) {
     } else if (claim_part(seen, index)) {
       const double t0 = now_seconds();
       (*m_task.load(std::memory_order_relaxed))(index);
-      m_part_time[index].seconds += now_seconds() - t0;
+      m_part_time[index].seconds[m_slot.load(std::memory_order_relaxed)] += now_seconds() - t0;
       if (m_done.fetch_add(1, std::memory_order_seq_cst) + 1 == static_cast<std::size_t>(m_n_threads))
         m_waiting.wake();
     }
@@ -79,7 +79,7 @@ bool WorkerPool::claim_part(std::uint32_t pass, std::size_t t) {
   }
 }
 
-void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
+void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part, int slot) {
   const auto nt = static_cast<std::size_t>(m_n_threads);
   if (m_workers.empty() || m_serial_step) {
     for (std::size_t t = 0; t < nt; ++t) part(t);
@@ -89,6 +89,7 @@ void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
   m_task.store(&part, std::memory_order_relaxed);
   m_done.store(0, std::memory_order_relaxed);
   m_per_thread.store(true, std::memory_order_relaxed);
+  m_slot.store(slot, std::memory_order_relaxed);
   m_claimed.store(static_cast<std::uint64_t>(pass) << 32, std::memory_order_release);
   m_pass_seq.store(pass, std::memory_order_seq_cst);
   m_idle.wake();
@@ -98,7 +99,7 @@ void WorkerPool::run_per_thread(const std::function<void(std::size_t)>& part) {
       const double t0 = now_seconds();
       part(t);
       // a part taken over from a late thread counts as that thread's (it was its share)
-      m_part_time[t].seconds += now_seconds() - t0;
+      m_part_time[t].seconds[slot] += now_seconds() - t0;
       ++mine;
     }
   const std::size_t all = nt;
@@ -143,14 +144,15 @@ void WorkerPool::run(std::size_t n_tasks, const std::function<void(std::size_t)>
   m_work.store((static_cast<std::uint64_t>(pass) << 32) | kExhausted, std::memory_order_seq_cst);
 }
 
-std::vector<double> WorkerPool::part_seconds() const {
+std::vector<double> WorkerPool::part_seconds(int slot) const {
   std::vector<double> s;
-  for (const PartTime& p : m_part_time) s.push_back(p.seconds);
+  for (const PartTime& p : m_part_time) s.push_back(p.seconds[slot]);
   return s;
 }
 
 void WorkerPool::reset_part_seconds() {
-  for (PartTime& p : m_part_time) p.seconds = 0;
+  for (PartTime& p : m_part_time)
+    for (double& x : p.seconds) x = 0;
 }
 
 void WorkerPool::begin_step() {

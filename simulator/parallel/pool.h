@@ -71,11 +71,13 @@ class WorkerPool {
   // Runs part(t) for every thread t in [0, n_threads): part t on thread t (0 is the caller),
   // so that successive passes over the same data stay in the same core's cache. A part whose
   // thread has not started it when the caller is done with its own is done by the caller.
-  void run_per_thread(const std::function<void(std::size_t)>& part);
+  // slot (0 to kSlots - 1) names the kind of pass whose time the parts add to.
+  void run_per_thread(const std::function<void(std::size_t)>& part, int slot = 0);
+  static constexpr int kSlots = 2;
 
   // Seconds each thread spent in its parts of per-thread passes run on all threads, since the
   // last reset (for balancing the parts; see ThreadPlan).
-  std::vector<double> part_seconds() const;
+  std::vector<double> part_seconds(int slot) const;
   void reset_part_seconds();
 
   // A step's passes use all threads or the calling thread alone, as chosen at begin_step.
@@ -112,8 +114,9 @@ class WorkerPool {
   std::atomic<bool> m_per_thread{false};
   std::atomic<std::uint64_t> m_claimed{0};
   struct alignas(64) PartTime {
-    double seconds = 0;
+    double seconds[kSlots] = {};
   };
+  std::atomic<int> m_slot{0};
   std::vector<PartTime> m_part_time;  // one cache line per thread
   std::atomic<bool> m_stop{false};
   Sleeper m_idle;     // workers waiting for a pass
