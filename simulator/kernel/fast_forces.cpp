@@ -15,25 +15,6 @@ double* align64(double* p) {
 }
 }  // namespace
 
-PairTable& PairTable::operator=(const PairTable& o) {
-  if (this == &o) return *this;
-  built_from = o.built_from;
-  n_pairs = o.n_pairs;
-  i = o.i;
-  j = o.j;
-  cx = o.cx;
-  cy = o.cy;
-  lx = o.lx;
-  ly = o.ly;
-  j_begin = o.j_begin;
-  j_pairs = o.j_pairs;
-  xi_next = o.xi_next;
-  rec_storage = o.rec_storage;
-  rec = o.rec ? rec_storage.data() + (o.rec - o.rec_storage.data()) : nullptr;
-  out = o.out;
-  stride = o.stride;
-  return *this;
-}
 
 void PairTable::build(const VerletList& list, const Particles& p, const Box& box) {
   lx = box.lx;
@@ -66,7 +47,7 @@ void PairTable::build(const VerletList& list, const Particles& p, const Box& box
   stride = n_pairs;
   out.assign(static_cast<std::size_t>(kRows) * stride, 0.0);
   rec_storage.assign(kFields * n_pairs + 8, 0.0);
-  rec = align64(rec_storage.data());
+  rec_offset = static_cast<std::size_t>(align64(rec_storage.data()) - rec_storage.data());
   built_from = list.n_builds();
 }
 

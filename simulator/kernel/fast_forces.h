@@ -47,12 +47,16 @@ struct PairTable {
   std::vector<std::uint32_t> j_begin, j_pairs;
   std::vector<Vec3> xi_next;  // the histories the pair pass writes (then swapped into the list)
   std::vector<double> rec_storage;
+  std::size_t rec_offset = 0;
 
   // Results. What the sphere pass reads for every pair, in both of its spheres' sums, is one
   // 64-byte record per pair (one cache line): the unit normal from j to i, F_N on i along n
   // (damping included), its damping part, and F_T on i (N).
   enum Field { kNx, kNy, kNz, kFn, kFd, kFtx, kFty, kFtz, kFields };
-  double* rec = nullptr;  // n_pairs records of kFields doubles, 64-byte aligned
+  // n_pairs records of kFields doubles, 64-byte aligned in the table's own storage (a copy
+  // of the table keeps the offset: still correct, perhaps not aligned)
+  double* records() { return rec_storage.data() + rec_offset; }
+  const double* records() const { return rec_storage.data() + rec_offset; }
   // What only the first sphere's sums read (statistics and checks), as rows of n_pairs:
   enum Row {
     kSqrtDr,     // sqrt(delta R_ij), m; > 0 exactly when the pair touches
@@ -67,9 +71,6 @@ struct PairTable {
   std::size_t stride = 0;
   double* row(int r) { return out.data() + static_cast<std::size_t>(r) * stride; }
   const double* row(int r) const { return out.data() + static_cast<std::size_t>(r) * stride; }
-  PairTable() = default;
-  PairTable(const PairTable& o) { *this = o; }
-  PairTable& operator=(const PairTable& o);
 
   // Rebuilds the constants and the incidence from the list (after every list build).
   void build(const VerletList& list, const Particles& p, const Box& box);
@@ -124,7 +125,7 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   // reading and writing the same interleaved array would keep GCC from vectorising.
   const double* __restrict xi = Law::has_history ? list.m_xi.data()->data() : nullptr;
   double* __restrict xi_out = Law::has_history ? pt.xi_next.data()->data() : nullptr;
-  double* __restrict rec = pt.rec;
+  double* __restrict rec = pt.records();
   double* __restrict o_sq = pt.row(PairTable::kSqrtDr);
   double* __restrict o_ratio = pt.row(PairTable::kRatio);
   double* __restrict o_ef = pt.row(PairTable::kEFriction);
@@ -256,7 +257,7 @@ template <bool kKick, bool kTally, class Law>
 void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
             std::size_t a1, double* s_sum, BlockSums& out) {
   BlockSums s{};
-  const double* rec = pt.rec;
+  const double* rec = pt.records();
   const double* sq = pt.row(PairTable::kSqrtDr);
   const double* ratio = pt.row(PairTable::kRatio);
   const double* ef = pt.row(PairTable::kEFriction);
@@ -362,7 +363,7 @@ void collect_sink(const Law& law, const VerletList& list, const PairTable& pt, C
   for (std::size_t k = 0; k < pt.n_pairs; ++k) {
     const double sq = pt.row(PairTable::kSqrtDr)[k], delta = pt.row(PairTable::kDelta)[k];
     if (!(sq > 0.0)) continue;
-    const double* r = pt.rec + PairTable::kFields * k;
+    const double* r = pt.records() + PairTable::kFields * k;
     sink.i.push_back(pt.i[k]);
     sink.j.push_back(pt.j[k]);
     sink.delta.push_back(delta);
