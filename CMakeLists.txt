@@ -16,7 +16,7 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno -fno-trapping-math)
 # Instruction set: portable x86-64 by default; SHEARSIM_ARCH=native (this CPU), x86-64-v3
-# (AVX2) or x86-64-v4 (AVX-512) lets GCC use wider vectors. Same results either way.
+# (AVX2) or x86-64-v4 (AVX-512) lets GCC use wider vectors (no fused operations either way).
 set(SHEARSIM_ARCH "" CACHE STRING "-march value for the build (empty: the compiler's default)")
 if(SHEARSIM_ARCH)
   add_compile_options(-march=${SHEARSIM_ARCH})
