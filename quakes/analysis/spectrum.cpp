@@ -22,8 +22,8 @@ std::vector<ParamEntry> SpectrumParams::entries() const {
   return {
       {"spectrum", "segments", std::to_string(segments), "1", "Welch segments asked for"},
       {"spectrum", "overlap", exact_text(overlap), "1", "fraction of a segment shared with the next"},
-      {"spectrum", "window", window, "", "window applied to each segment"},
-      {"spectrum", "detrend", detrend, "", "trend removed from each segment before the window"},
+      {"spectrum", "window", window, "", "window applied to each segment: hann | boxcar"},
+      {"spectrum", "detrend", detrend, "", "trend removed from each segment before the window: linear | constant | none"},
   };
 }
 

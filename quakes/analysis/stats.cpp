@@ -38,15 +38,15 @@ std::vector<ParamEntry> StatsParams::entries() const {
     s += exact_text(t);
   }
   return {
-      {"stats", "p_precision", exact_text(p_precision), "1", "precision of the bootstrap p-value (0.25/eps^2 replicates)"},
-      {"stats", "error_resamples", std::to_string(error_resamples), "1", "bootstrap resamples for the error of alpha"},
+      {"stats", "p_precision", exact_text(p_precision), "1", "precision of the bootstrap p-value (0.25/eps^2 replicates); 0 skips it"},
+      {"stats", "error_resamples", std::to_string(error_resamples), "1", "bootstrap resamples for the error of alpha; 0 skips them"},
       {"stats", "seed", std::to_string(seed), "1", "seed of the bootstrap random generators"},
       {"stats", "min_samples", std::to_string(min_samples), "1", "fewest positive values for a fit"},
       {"stats", "xmin_method", xmin_method, "", "search for x_min: linear (every candidate) or stratified"},
       {"stats", "xmin", exact_text(xmin), "1", "fixed x_min of the fits; 0 = chosen by the KS distance"},
       {"stats", "finite_size_correction", finite_size_correction ? "true" : "false", "", "plfit's finite-size correction"},
       {"stats", "llr_significance", exact_text(llr_significance), "1", "Vuong p below which a preference is reported"},
-      {"stats", "mc_energy", exact_text(mc_energy), "J", "energy of completeness of the b-value; 0 = fitted x_min"},
+      {"stats", "mc_energy", exact_text(mc_energy), "J", "energy of completeness of the b-value (J, or Pa without volume); 0 = fitted x_min"},
       {"stats", "sweep", s, "1", "detection thresholds of the exponent sweep"},
   };
 }

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 
 #include "quakes/analysis/errors.h"
@@ -50,6 +51,21 @@ po::typed_value<T>* with_default(T& x) {
   else return po::value(&x)->default_value(x);
 }
 
+// Adds the option <section>.<key> bound to field, described by the parameters' own entries()
+// (the text that the records and the catalog store), so that --help and the files say one
+// thing. A key the parameters do not list is a programming error.
+template <class Params>
+ParamEntry param_entry(const Params& params, const std::string& key) {
+  for (const ParamEntry& e : params.entries())
+    if (e.key == key) return e;
+  throw std::logic_error("option " + key + " has no parameter entry");
+}
+template <class Params, class T>
+void add_param(po::options_description& d, const Params& params, T& field, const std::string& key) {
+  const ParamEntry e = param_entry(params, key);
+  d.add_options()((e.section + "." + key).c_str(), with_default(field), e.description.c_str());
+}
+
 }  // namespace
 
 Options parse_command_line(int argc, char** argv) {
@@ -86,82 +102,48 @@ Options parse_command_line(int argc, char** argv) {
         "all", po::bool_switch(&o.all_events), "export every event that has snapshots on both sides");
 
   po::options_description inc("increments");
-  inc.add_options()("increments.dt_q", with_default(o.inc.dt_q),
-                    "increment interval, a strain step")(
-      "increments.min_lags", with_default(o.inc.min_lags),
-      "refuse series shorter than this many intervals")(
-      "increments.drop_level", with_default(o.inc.drop_level),
-      "level of drho_EE/mean(rho_EE) for frac_below")(
-      "increments.confidence", with_default(o.inc.confidence),
-      "confidence of the interval of the CDF at 0");
+  add_param(inc, o.inc, o.inc.dt_q, "dt_q");
+  add_param(inc, o.inc, o.inc.min_lags, "min_lags");
+  add_param(inc, o.inc, o.inc.drop_level, "drop_level");
+  add_param(inc, o.inc, o.inc.confidence, "confidence");
   po::options_description det("detect");
-  det.add_options()("detect.threshold", with_default(o.det.threshold),
-                    "jump threshold in units of 1.4826 MAD(dn_C)")(
-      "detect.merge_gap", with_default(o.det.merge_gap),
-      "strain gap below which same-sign jumps are one event")(
-      "detect.min_jump", with_default(o.det.min_jump),
-      "absolute floor of the threshold on |dn_C - median| (0 = none)")(
-      "detect.pair_tolerance", with_default(o.det.pair_tolerance),
-      "t-/t+: shortest pair within this many noise scales of the largest rise")(
-      "detect.pair_min_share", with_default(o.det.pair_min_share),
-      "t-/t+: and rising at least this share of it")(
-      "detect.pair_window_cap", with_default(o.det.pair_window_cap),
-      "longest window (samples) searched for the shortest pair");
+  add_param(det, o.det, o.det.threshold, "threshold");
+  add_param(det, o.det, o.det.merge_gap, "merge_gap");
+  add_param(det, o.det, o.det.min_jump, "min_jump");
+  add_param(det, o.det, o.det.pair_tolerance, "pair_tolerance");
+  add_param(det, o.det, o.det.pair_min_share, "pair_min_share");
+  add_param(det, o.det, o.det.pair_window_cap, "pair_window_cap");
   po::options_description reg("regime");
-  reg.add_options()("regime.quake_fraction", with_default(o.reg.quake_fraction),
-                    "frac_below at or above which a run is quaking")(
-      "regime.min_events", with_default(o.reg.min_events),
-      "fewest quakes for a quaking run")(
-      "regime.min_rate", with_default(o.reg.min_rate),
-      "fewest quakes per unit strain for a quaking run")(
-      "regime.type_fraction", with_default(o.reg.type_fraction),
-      "share of one type for a pure Type-I/II label")(
-      "regime.mu_split", with_default(o.reg.mu_split),
-      "mean mu between full friction (>=) and free slipping")(
-      "regime.release_type_sigma",
-      with_default(o.reg.release_type_sigma),
-      "net n_C change (noise scales of dn_C) that types an energy release without an n_C jump");
+  add_param(reg, o.reg, o.reg.quake_fraction, "quake_fraction");
+  add_param(reg, o.reg, o.reg.min_events, "min_events");
+  add_param(reg, o.reg, o.reg.min_rate, "min_rate");
+  add_param(reg, o.reg, o.reg.type_fraction, "type_fraction");
+  add_param(reg, o.reg, o.reg.mu_split, "mu_split");
+  add_param(reg, o.reg, o.reg.release_type_sigma, "release_type_sigma");
   po::options_description sty("steady state and quasi-static check");
-  sty.add_options()("steady.block", with_default(o.steady.block),
-                    "strain width of the reported windows (means and errors along the run)")(
-      "steady.batches", with_default(o.steady.batches),
-      "batches per window for its batch-means error")(
-      "steady.batch", with_default(o.steady.batch),
-      "strain width of the batch means the MSER truncation works on")(
-      "steady.window", with_default(o.steady.window),
-      "strain of the final averaging window")(
-      "steady.inertia_limit",
-      with_default(o.steady.inertia_limit),
-      "quasi-static bound on the inertia number")(
-      "steady.inertia_fraction",
-      with_default(o.steady.inertia_fraction),
-      "largest fraction of shear samples above inertia_limit for a quasi-static run");
+  add_param(sty, o.steady, o.steady.block, "block");
+  add_param(sty, o.steady, o.steady.batches, "batches");
+  add_param(sty, o.steady, o.steady.batch, "batch");
+  add_param(sty, o.steady, o.steady.window, "window");
+  add_param(sty, o.steady, o.steady.inertia_limit, "inertia_limit");
+  add_param(sty, o.steady, o.steady.inertia_fraction, "inertia_fraction");
   po::options_description spec("spectrum");
-  spec.add_options()("spectrum.segments", with_default(o.spec.segments),
-                     "Welch segments")(
-      "spectrum.overlap", with_default(o.spec.overlap), "segment overlap fraction")(
-      "spectrum.window", with_default(o.spec.window), "hann | boxcar")(
-      "spectrum.detrend", with_default(o.spec.detrend), "linear | constant | none");
+  add_param(spec, o.spec, o.spec.segments, "segments");
+  add_param(spec, o.spec, o.spec.overlap, "overlap");
+  add_param(spec, o.spec, o.spec.window, "window");
+  add_param(spec, o.spec, o.spec.detrend, "detrend");
   po::options_description st("stats");
-  st.add_options()("stats.p_precision", with_default(o.stats.p_precision),
-                   "bootstrap p-value precision (0.25/eps^2 replicates); 0 skips")(
-      "stats.error_resamples", with_default(o.stats.error_resamples),
-      "bootstrap resamples for the error of alpha; 0 skips")(
-      "stats.seed", with_default(o.stats.seed), "bootstrap seed")(
-      "stats.min_samples", with_default(o.stats.min_samples),
-      "fewest positive values for a fit")(
-      "stats.xmin_method", with_default(o.stats.xmin_method),
-      "linear | stratified")(
-      "stats.xmin", with_default(o.stats.xmin),
-      "fixed x_min of the power-law fits; 0 = chosen by the KS distance")(
-      "stats.finite_size_correction",
-      with_default(o.stats.finite_size_correction),
-      "plfit's finite-size correction")(
-      "stats.llr_significance", with_default(o.stats.llr_significance),
-      "Vuong p below which a preference is reported")(
-      "stats.mc_energy", with_default(o.stats.mc_energy),
-      "energy of completeness for the b-value (J, or Pa without volume); 0 = fitted x_min")(
-      "stats.sweep", po::value(&sweep)->default_value("3,4,5,6,8,10"), "detection thresholds of the sweep");
+  add_param(st, o.stats, o.stats.p_precision, "p_precision");
+  add_param(st, o.stats, o.stats.error_resamples, "error_resamples");
+  add_param(st, o.stats, o.stats.seed, "seed");
+  add_param(st, o.stats, o.stats.min_samples, "min_samples");
+  add_param(st, o.stats, o.stats.xmin_method, "xmin_method");
+  add_param(st, o.stats, o.stats.xmin, "xmin");
+  add_param(st, o.stats, o.stats.finite_size_correction, "finite_size_correction");
+  add_param(st, o.stats, o.stats.llr_significance, "llr_significance");
+  add_param(st, o.stats, o.stats.mc_energy, "mc_energy");
+  st.add_options()("stats.sweep", po::value(&sweep)->default_value("3,4,5,6,8,10"),
+                   param_entry(o.stats, "sweep").description.c_str());
 
   po::options_description all("quakes " + c);
   all.add(general);
