@@ -22,7 +22,7 @@ using testutil::TempDir;
 
 namespace {
 
-const std::string kQuakes = QUAKES_BIN;
+using testutil::kQuakes;
 
 synth::SawtoothSpec cli_sawtooth(double down_share) {
   synth::SawtoothSpec s;

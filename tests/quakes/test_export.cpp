@@ -22,7 +22,7 @@ using testutil::TempDir;
 
 namespace {
 
-const std::string kQuakes = QUAKES_BIN;
+using testutil::kQuakes;
 constexpr double kX0 = 0.06, kY0 = 0.04;
 
 formats::RecordHeader four_spheres() {

@@ -14,15 +14,10 @@
 #include "quakes/io/event_export.h"
 #include "test_util.h"
 
-using testutil::Json;
-using testutil::parse_json;
-using testutil::run;
-using testutil::TempDir;
+using namespace testutil;
 
 namespace {
 
-const std::string kQuakes = QUAKES_BIN;
-const std::string kRecord = TINY_RECORD;
 
 // The export of every event of the tiny record, made once for all tests here.
 class ExportReal : public ::testing::Test {

@@ -12,15 +12,9 @@
 #include "quakes/io/run.h"
 #include "test_util.h"
 
-using testutil::expect_one_line_error;
-using testutil::Json;
-using testutil::parse_json;
-using testutil::run;
-using testutil::TempDir;
+using namespace testutil;
 
 namespace {
-const std::string kQuakes = QUAKES_BIN;
-const std::string kRecord = TINY_RECORD;
 }  // namespace
 
 TEST(RealRecord, ReadsAsAShearStageSeries) {

@@ -18,6 +18,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quakes/analysis/detect.h"
@@ -27,15 +28,10 @@
 #include "test_util.h"
 
 using namespace quakes;
-using testutil::expect_one_line_error;
-using testutil::Json;
-using testutil::parse_json;
-using testutil::run;
-using testutil::TempDir;
+using namespace testutil;
 
 namespace {
 
-const std::string kQuakes = QUAKES_BIN;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Samples at strain i / 1000 (exact at every multiple of 0.5), i = first .. last.
@@ -893,24 +889,21 @@ TEST(SteadyCli, SummaryJsonAndRegimeCarryTheSteadyStateAndQuasiStaticFindings) {
 
 TEST(SteadyCli, BadSteadyOptionsAreRefusedNamingThem) {
   TempDir dir;
-  synth::write_record(dir.file("r.h5"), synth::pure_noise(6, {2000, 0.01, 0, 0}));
-  expect_one_line_error(run(kQuakes + " summary --steady.block=0 " + dir.file("r.h5"), dir), 2, "steady.block");
-  expect_one_line_error(run(kQuakes + " regime --steady.batches=1 " + dir.file("r.h5"), dir), 2, "steady.batches");
-  expect_one_line_error(run(kQuakes + " summary --steady.inertia_fraction=1 " + dir.file("r.h5"), dir), 2,
-                        "steady.inertia_fraction");
-  expect_one_line_error(run(kQuakes + " summary --steady.batch=0 " + dir.file("r.h5"), dir), 2,
-                        "steady.batch must be > 0 (got 0)");
-  expect_one_line_error(run(kQuakes + " regime --steady.batch=-0.05 " + dir.file("r.h5"), dir), 2,
-                        "steady.batch must be > 0");
-  expect_one_line_error(run(kQuakes + " catalog --steady.batch=0 " + dir.file("r.h5") + " -o " + dir.file("c.h5"), dir), 2,
-                        "steady.batch");
-  // The options of the earlier t-test rule are gone.
-  expect_one_line_error(run(kQuakes + " summary --steady.confidence=0.9 " + dir.file("r.h5"), dir), 2,
-                        "unrecognised option '--steady.confidence=0.9'");
-  expect_one_line_error(run(kQuakes + " summary --steady.z=2 " + dir.file("r.h5"), dir), 2,
-                        "unrecognised option '--steady.z=2'");
-  expect_one_line_error(run(kQuakes + " detect --detect.pair_min_share=0 " + dir.file("r.h5"), dir), 2,
-                        "detect.pair_min_share");
-  expect_one_line_error(run(kQuakes + " detect --detect.pair_window_cap=0 " + dir.file("r.h5"), dir), 2,
-                        "detect.pair_window_cap");
+  const std::string rec = dir.file("r.h5");
+  synth::write_record(rec, synth::pure_noise(6, {2000, 0.01, 0, 0}));
+  // {command and option, what the one-line error must say}
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"summary --steady.block=0", "steady.block"},
+      {"regime --steady.batches=1", "steady.batches"},
+      {"summary --steady.inertia_fraction=1", "steady.inertia_fraction"},
+      {"summary --steady.batch=0", "steady.batch must be > 0 (got 0)"},
+      {"regime --steady.batch=-0.05", "steady.batch must be > 0"},
+      {"catalog -o " + dir.file("c.h5") + " --steady.batch=0", "steady.batch"},
+      // the options of the earlier t-test rule are gone
+      {"summary --steady.confidence=0.9", "unrecognised option '--steady.confidence=0.9'"},
+      {"summary --steady.z=2", "unrecognised option '--steady.z=2'"},
+      {"detect --detect.pair_min_share=0", "detect.pair_min_share"},
+      {"detect --detect.pair_window_cap=0", "detect.pair_window_cap"},
+  };
+  for (const auto& [args, says] : cases) expect_one_line_error(run(kQuakes + " " + args + " " + rec, dir), 2, says);
 }

@@ -207,4 +207,12 @@ class JsonParser {
 
 inline Json parse_json(const std::string& s) { return JsonParser(s).parse(); }
 
+// The quakes binary and the tiny scene's record, where the test target defines them.
+#ifdef QUAKES_BIN
+inline const std::string kQuakes = QUAKES_BIN;
+#endif
+#ifdef TINY_RECORD
+inline const std::string kRecord = TINY_RECORD;
+#endif
+
 }  // namespace testutil
