@@ -29,12 +29,17 @@ namespace fs = std::filesystem;
 namespace {
 
 // The tiny scene with the Coulomb law and normal damping tau (s), compressed and sheared to
-// strain 0.005, as its checkpoint in dir.
+// strain 0.005, as its checkpoint in a fresh folder of its own, <tmp>/<name>_<pid> (the tests
+// of this binary run in parallel as separate processes under CTest).
 struct Prepared {
+  fs::path dir;
   Cli cli;
   formats::CheckpointData ck;
 };
-Prepared sheared_tiny_packing(const fs::path& dir, const std::string& tau) {
+Prepared sheared_tiny_packing(const std::string& name, const std::string& tau) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   const std::string ini = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
   const std::string ck_path = (dir / "state.ckpt.h5").string();
   std::vector<std::string> args = {"shearsim", "--config", ini, "--contact.model=ch", "--contact.tau=" + tau,
@@ -43,7 +48,7 @@ Prepared sheared_tiny_packing(const fs::path& dir, const std::string& tau) {
                                    "--output.file=" + (dir / "unused.h5").string()};
   std::vector<const char*> av;
   for (auto& a : args) av.push_back(a.c_str());
-  Prepared p{parse_command_line(static_cast<int>(av.size()), av.data()), {}};
+  Prepared p{dir, parse_command_line(static_cast<int>(av.size()), av.data()), {}};
   run_simulation(p.cli);
   p.ck = formats::read_checkpoint(ck_path);
   return p;
@@ -60,10 +65,9 @@ std::string find_lmp() {
 TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   const std::string lmp = find_lmp();
   if (lmp.empty()) GTEST_SKIP() << "LAMMPS (Debian package lammps) not installed";
-  const fs::path dir = fs::temp_directory_path() / ("shearsim_lammps_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
   // A compressed, briefly sheared tiny packing with the Coulomb law.
-  const Prepared prep = sheared_tiny_packing(dir, "0");
+  const Prepared prep = sheared_tiny_packing("shearsim_lammps", "0");
+  const fs::path& dir = prep.dir;
   const formats::CheckpointData& ck = prep.ck;
   const Config& c = prep.cli.config;
 
@@ -128,6 +132,7 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   EXPECT_LT(worst_w, 1e-9 * w_scale) << "largest spin " << w_scale;
   std::printf("LAMMPS parity over %d steps: |dx| <= %.3e m, |dv| <= %.3e m/s (max v %.3e), |dw| <= %.3e rad/s (max %.3e)\n",
               n_steps, worst_x, worst_v, v_scale, worst_w, w_scale);
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 namespace {
@@ -163,11 +168,8 @@ std::map<std::int64_t, Vec3> read_force_dump(const std::string& path) {
 TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   const std::string lmp = find_lmp();
   if (lmp.empty()) GTEST_SKIP() << "LAMMPS (Debian package lammps) not installed";
-  // Own folder: the tests of this binary run in parallel as separate processes under CTest.
-  const fs::path dir = fs::temp_directory_path() / ("shearsim_lammps_damped_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const Prepared prep = sheared_tiny_packing(dir, "1e-3");
+  const Prepared prep = sheared_tiny_packing("shearsim_lammps_damped", "1e-3");
+  const fs::path& dir = prep.dir;
   const formats::CheckpointData& ck = prep.ck;
   const Config& c = prep.cli.config;
   ASSERT_GT(c.contact.tau, 0.0);
