@@ -28,6 +28,7 @@ std::vector<hsize_t> expected_dims(Shape s, const Sizes& z) {
 }
 
 const char* scalar_name(CheckpointScalar k) { return kCheckpointScalars[k].name; }
+const char* optional_name(CheckpointOptionalScalar k) { return kCheckpointOptionalScalars[k].name; }
 
 void check_sizes(const std::string& path, const CheckpointData& c) {
   const std::size_t n = c.id.size(), h = c.hist_i.size();
@@ -94,6 +95,9 @@ void write_file(const std::string& tmp, const CheckpointData& c) {
   f.set_double_attr(scalar_name(kCkStrain), c.strain);
   f.set_double_attr(scalar_name(kCkBoxX), c.box_x);
   f.set_double_attr(scalar_name(kCkBoxY), c.box_y);
+  f.set_double_attr(optional_name(kCkDt), c.dt);
+  f.set_int_attr(optional_name(kCkIntervalLeft), c.interval_steps_left, DType::kInt64);
+  f.set_int_attr(optional_name(kCkIntervalsDone), c.intervals_done, DType::kInt64);
   put(f, kCkId, c.id, z);
   put(f, kCkType, c.type, z);
   put(f, kCkRadius, c.radius, z);
@@ -173,6 +177,13 @@ CheckpointData read_checkpoint(const std::string& path) {
   c.strain = f.double_attr(scalar_name(kCkStrain));
   c.box_x = f.double_attr(scalar_name(kCkBoxX));
   c.box_y = f.double_attr(scalar_name(kCkBoxY));
+  if (f.has_attribute(optional_name(kCkDt))) c.dt = f.double_attr(optional_name(kCkDt));
+  if (f.has_attribute(optional_name(kCkIntervalLeft))) c.interval_steps_left = f.int_attr(optional_name(kCkIntervalLeft));
+  if (f.has_attribute(optional_name(kCkIntervalsDone))) c.intervals_done = f.int_attr(optional_name(kCkIntervalsDone));
+  if (!(c.dt >= 0) || c.interval_steps_left < 0 || c.intervals_done < 0)
+    f.fail(std::string("step control: ") + optional_name(kCkDt) + " = " + std::to_string(c.dt) + ", " +
+           optional_name(kCkIntervalLeft) + " = " + std::to_string(c.interval_steps_left) + ", " +
+           optional_name(kCkIntervalsDone) + " = " + std::to_string(c.intervals_done) + "; expected values >= 0");
 
   Sizes z{static_cast<hsize_t>(n), static_cast<hsize_t>(h), 0};
   {

@@ -39,6 +39,10 @@ struct CheckpointData {
   std::vector<std::int64_t> hist_i, hist_j;
   std::vector<double> hist_xi;
   double box_x = 0, box_y = 0;
+  // step control (optional in the file: older checkpoints read as these defaults)
+  double dt = 0;                      // s, the next step's dt; 0: take it from config_text
+  std::int64_t interval_steps_left = 0;  // integration.dt = auto only
+  std::int64_t intervals_done = 0;       // integration.dt = auto only
 };
 
 void write_checkpoint(const std::string& path, const CheckpointData& c);  // throws FormatError

@@ -259,6 +259,7 @@ OpenRecord open_record(const std::string& path) {
 
   for (std::size_t k = 0; k < kRecordDatasetCount; ++k) check_rows(r.ds[k], kRecordDatasets[k].shape, n, r.counts);
   for (std::size_t k = 0; k < kObsCount; ++k) {
+    if (k >= kObsFirstOptional && !f.exists(observable_path(k, "value"))) continue;  // an older record
     r.obs[k] = f.open_dataset(observable_path(k, "value"));
     r.obs[k].check_type(DType::kFloat64);
     check_rows(r.obs[k], Shape::kS, n, r.counts);
@@ -335,6 +336,9 @@ struct RecordWriter::Impl {
       if (is_time_dependent(s.shape) && ds[k].rows() != count_for(s.shape, c)) ds[k].resize_rows(count_for(s.shape, c));
     }
     for (std::size_t k = 0; k < kObsCount; ++k) {
+      if (!file.exists(observable_path(k, "value")))
+        file.fail(std::string("cannot continue this record: it has no ") + observable_path(k, "value") +
+                  " (written by an older shearsim; continue it with that version, or start a new record)");
       obs[k] = file.open_dataset(observable_path(k, "value"));
       if (obs[k].rows() != c.samples) obs[k].resize_rows(c.samples);
     }
@@ -420,6 +424,9 @@ std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std:
       d.append_rows_from(src.ds[k], count_for(s.shape, keep));
     }
     for (std::size_t k = 0; k < kObsCount; ++k) {
+      if (!src.obs[k].valid())
+        src.file.fail(std::string("cannot continue this record: it has no ") + observable_path(k, "value") +
+                      " (written by an older shearsim; continue it with that version, or start a new record)");
       h5::Dataset d = dst.open_dataset(observable_path(k, "value"));
       d.append_rows_from(src.obs[k], keep.samples);
     }
@@ -570,6 +577,9 @@ Series RecordReader::observable(const std::string& name) const {
     r.file.fail("unknown observable '" + name + "'; valid names: " + valid +
                 " (the protocol stage is read with sample_stage())");
   }
+  if (!r.obs[k].valid())
+    r.file.fail("this record has no observable '" + name + "' (" + observable_path(k, "value") +
+                "): it was written by a shearsim older than that observable");
   Series s;
   s.step = r.ds[kDsSampleStep].read_rows<std::int64_t>(0, r.counts.samples);
   s.time = r.ds[kDsSampleTime].read_rows<double>(0, r.counts.samples);

@@ -59,8 +59,14 @@ enum Obs : std::size_t {
   kTangentialOther,
   kIntegrationResidual,
   kParticleStabilityMargin,
+  kDt,
   kObsCount
 };
+
+// Observables from kObsFirstOptional on were added after records were first written: a
+// reader accepts a record without them (observable() then refuses that name with the reason);
+// a writer always writes all of them.
+inline constexpr std::size_t kObsFirstOptional = kDt;
 
 inline constexpr std::array<ObservableSpec, kObsCount> kObservables = {{
     {"strain", "1", "shear strain gamma = (accumulated relative wall displacement) / Z0"},
@@ -102,6 +108,9 @@ inline constexpr std::array<ObservableSpec, kObsCount> kObservables = {{
     {"particle_stability_margin", "1",
      "largest over mobile spheres of the stability margin with all of a sphere's contacts summed "
      "(k = 1.5 K_N sum sqrt(R_ij delta), c = K_N tau sum sqrt(R_ij delta), its own mass); must stay < 1"},
+    {"dt", "s",
+     "time step of the step that ended at this sample (constant for a fixed integration.dt; chosen by the "
+     "step control under integration.dt = auto)"},
 }};
 
 
@@ -364,6 +373,22 @@ inline constexpr std::array<AttributeSpec, kCheckpointScalarCount> kCheckpointSc
     {"strain", AType::kFloat64, "1", "accumulated shear strain"},
     {"box_x", AType::kFloat64, "m", "periodic span X0"},
     {"box_y", AType::kFloat64, "m", "periodic span Y0"},
+}};
+
+// Root attributes added after checkpoints were first written: a checkpoint without them reads
+// as the defaults in CheckpointData (what the writers before them meant).
+enum CheckpointOptionalScalar : std::size_t {
+  kCkDt,
+  kCkIntervalLeft,
+  kCkIntervalsDone,
+  kCheckpointOptionalScalarCount
+};
+
+inline constexpr std::array<AttributeSpec, kCheckpointOptionalScalarCount> kCheckpointOptionalScalars = {{
+    {"dt", AType::kFloat64, "s", "time step of the next step (absent: the configuration's)"},
+    {"interval_steps_left", AType::kInt64, "1",
+     "integration.dt = auto: steps left in the current sample interval (0: the next step starts one)"},
+    {"intervals_done", AType::kInt64, "1", "integration.dt = auto: sample intervals done in the current stage"},
 }};
 
 

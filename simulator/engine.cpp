@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -34,6 +35,7 @@ class EngineImpl final : public Engine {
       fast_forces<true, false>(p, list, m_table, 0.0, &m_s_sum, nullptr, tally);
     }
     check_bounds(true);
+    tallied_step = step_count;
   }
 
   void step(bool do_tally, ContactSink* sink) override {
@@ -49,6 +51,7 @@ class EngineImpl final : public Engine {
       time += dt;
       check_finite();
       check_bounds(do_tally);
+      if (do_tally) tallied_step = step_count;
       second_half(p, dt);
       audit_powers();
       return;
@@ -64,23 +67,29 @@ class EngineImpl final : public Engine {
     ++step_count;
     time += dt;
     check_bounds(do_tally);
+    if (do_tally) tallied_step = step_count;
     pool.end_step(!rebuilt && !do_tally);
   }
 
   void collect_contacts(ContactSink& sink, StepTally& t) override {
-    // Evaluate on copies so that nothing of the state changes.
+    std::vector<double> s_sum;
+    evaluate_on_copies(&sink, t, s_sum);
+  }
+  void evaluate_tally(StepTally& t, std::vector<double>& s_sum) override { evaluate_on_copies(nullptr, t, s_sum); }
+
+ private:
+  // Evaluates the current state on copies, so that nothing of it changes.
+  void evaluate_on_copies(ContactSink* sink, StepTally& t, std::vector<double>& s_sum) {
     Particles copy = p;
     VerletList l = list;
-    std::vector<double> s_sum;
     if (kernel == Kernel::reference) {
-      compute_forces<true>(m_law, copy, l, 0.0, t, &sink, s_sum);
+      compute_forces<true>(m_law, copy, l, 0.0, t, sink, s_sum);
       return;
     }
     PairTable table;
-    fast_forces<true, false>(copy, l, table, 0.0, &s_sum, &sink, t);
+    fast_forces<true, false>(copy, l, table, 0.0, &s_sum, sink, t);
   }
 
- private:
   // First half-kick and drift of the mobile spheres, wall motion, and the list rebuilt when
   // some sphere moved more than skin/2 since the last build. Returns whether it was rebuilt.
   bool drift_and_update_list(WorkerPool& pool) {
@@ -290,6 +299,28 @@ void Engine::audit_powers() {
 
 double Engine::stability_margin(double sqrt_dr) const {
   return margin_of(dt, contact.k_n, contact.tau, sqrt_dr, m_m_pair);
+}
+
+namespace {
+// The largest stable dt for per-sphere sums s_sum (masses mass) and the stiffest contact max_sqrt_dr.
+double stable_dt_of(const Engine& e, const std::vector<double>& s_sum, double max_sqrt_dr, double m_pair) {
+  double worst = margin_of(1.0, e.contact.k_n, e.contact.tau, max_sqrt_dr, m_pair);
+  for (std::size_t i = 0; i < e.p.n_mobile && i < s_sum.size(); ++i)
+    worst = std::max(worst, margin_of(1.0, e.contact.k_n, e.contact.tau, s_sum[i], e.p.mass[i]));
+  return worst > 0 ? 1.0 / worst : std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
+double Engine::bound_dt() const { return 1.0 / margin_of(1.0, contact.k_n, contact.tau, m_bound_sqrt_dr, m_m_pair); }
+
+double Engine::stable_dt() const { return stable_dt_of(*this, m_s_sum, tally.max_sqrt_dr, m_m_pair); }
+
+double Engine::stable_dt_now() {
+  if (tallied_step == step_count) return stable_dt();
+  StepTally t;
+  std::vector<double> s_sum;
+  evaluate_tally(t, s_sum);
+  return stable_dt_of(*this, s_sum, t.max_sqrt_dr, m_m_pair);
 }
 
 double Engine::particle_stability_margin(std::size_t* worst) const {

@@ -57,15 +57,28 @@ class Engine {
   // Re-evaluates the contacts of the current state without changing anything (snapshots of
   // a state whose last step was not tallied).
   virtual void collect_contacts(ContactSink& sink, StepTally& tally) = 0;
+  // The same evaluation's statistics and each sphere's sum of sqrt(delta R_ij) (no sink).
+  virtual void evaluate_tally(StepTally& tally, std::vector<double>& s_sum) = 0;
+
+  // The largest dt that both stability checks pass for the contacts of the last tallied
+  // evaluation (each mobile sphere against its summed contacts, and the stiffest single
+  // contact), +inf without contacts. Margins grow linearly with dt, so this is
+  // dt / max(margins), here computed with dt = 1. Requires tallied_step == step_count.
+  double stable_dt() const;
+  // The same for the current state: from the last step's evaluation when it was tallied, else
+  // from a fresh evaluation on copies (changes nothing).
+  double stable_dt_now();
+  std::int64_t tallied_step = -1;  // step_count of the last tallied evaluation
 
   // Stability margin (< 1 is stable) of a contact with sqrt(R_ij delta) = sqrt_dr.
   double stability_margin(double sqrt_dr) const;
   // Largest per-sphere margin of the last tallied evaluation (summed contacts, own mass).
   double particle_stability_margin(std::size_t* worst = nullptr) const;
   double last_particle_margin = 0;
-  // Largest sqrt(R_ij delta) met by any contact within the overlap bound.
-  double bound_sqrt_dr() const { return m_bound_sqrt_dr; }
-  double smallest_pair_mass() const { return m_m_pair; }
+  // The single-contact stability limit (s) of the stiffest contact that the overlap bound
+  // limits.max_overlap_ratio allows between the scene's sizes, with the smallest pair mass;
+  // the engine refuses a dt past it.
+  double bound_dt() const;
 
   Particles p;
   Box box;

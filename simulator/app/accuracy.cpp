@@ -49,35 +49,48 @@ MeanSe batch_means(const std::vector<double>& x, int batches) {
 }
 
 struct Row {
-  double dt = 0;
+  double dt = 0;      // s: the fixed dt, or under dt = auto the mean dt taken
+  double safety = 0;  // integration.dt_safety of a dt = auto run, 0 for a fixed dt
   std::string status = "ok";
   std::int64_t steps = 0;
   double wall = 0, per_strain = 0;
   MeanSe nc, rho, tau;
   double spec_residual = NAN, integration_residual = NAN, max_margin = 0;
+  double max_network_margin = 0;  // largest particle_stability_margin at a sample
 };
 
-Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const AccuracyOptions& o) {
+// One run from ck: a fixed dt (safety 0), or dt = auto with that safety (dt then unused).
+Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, double safety, const AccuracyOptions& o) {
   Row row;
   row.dt = dt;
+  row.safety = safety;
   Particles p;
   Box box;
   Walls w;
   from_checkpoint(ck, p, box, w);
   std::unique_ptr<Engine> e;
   try {
-    e = make_engine(std::move(p), box, w, dt, c.skin, c.max_overlap_ratio, c.contact);
+    e = make_engine(std::move(p), box, w, safety > 0 ? c.dt_prepare : dt, c.skin, c.max_overlap_ratio, c.contact);
   } catch (const std::invalid_argument& err) {
     row.status = std::string("refused: ") + err.what();
     return row;
   }
   e->n_threads = o.threads;
   restore_engine(*e, ck);
-  set_shearing(e->walls, c.wall_speed);
   const double z = e->walls.top_z;
-  const auto n = static_cast<std::int64_t>(std::ceil(o.strain * z / (c.wall_speed * dt) - 1e-9));
+  // the same shear stage as a run's (protocol.h), one segment, no checkpoints
+  Segment g{"shear", kStageShear, dt, 0, c.wall_speed, Segment::End::kSteps, 0, 0, {}};
+  if (safety > 0) {
+    g.end = Segment::End::kIntervals;
+    g.dt = e->dt;
+    g.n_intervals = o.samples;
+    g.interval = o.strain / o.samples * z / c.wall_speed;
+    g.dt_safety = safety;
+  } else {
+    g.n_steps = static_cast<std::int64_t>(std::ceil(o.strain * z / (c.wall_speed * dt) - 1e-9));
+  }
   Config rc = c;
-  rc.sample_every = std::max<std::int64_t>(1, n / o.samples);
+  rc.sample_every = safety > 0 ? 0 : std::max<std::int64_t>(1, g.n_steps / o.samples);
   rc.snapshot_every = 0;
   Recorder rec(rc, nullptr);
   std::vector<double> nc, rho, tau;
@@ -86,6 +99,7 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const
     rho.push_back(r[formats::kRhoEE]);
     tau.push_back(r[formats::kShearStress]);
     row.max_margin = std::max(row.max_margin, r[formats::kStabilityMargin]);
+    row.max_network_margin = std::max(row.max_network_margin, r[formats::kParticleStabilityMargin]);
   });
   Audit audit;
   {  // the balance starts from the energies of the restored state, not of the first sample
@@ -101,19 +115,23 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const
     audit.e_ref_set = true;
   }
   const std::int64_t step0 = e->step_count;
-  double strain = ck.strain;
+  const double time0 = e->time;
+  RunState rs;
+  rs.strain = ck.strain;
+  rs.audit = audit;
+  RunIo io;
+  io.monitor_every = c.monitor_every;
+  io.progress_seconds = 0;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    for (std::int64_t s = 1; s <= n; ++s) {
-      e->step(rec.wants_tally(e->step_count + 1), nullptr);
-      strain += c.wall_speed * dt / z;
-      rec.after_step(*e, audit, kStageShear, strain, c.wall_speed / z, nullptr);
-    }
+    run_protocol(e, {g}, rs, rec, io);
   } catch (const NumericalError& err) {
     row.status = std::string("failed: ") + err.what();
   }
+  audit = rs.audit;
   row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   row.steps = e->step_count - step0;
+  if (safety > 0 && row.steps > 0) row.dt = (e->time - time0) / static_cast<double>(row.steps);
   row.per_strain = row.wall / o.strain;
   row.nc = batch_means(nc, o.batches);
   row.rho = batch_means(rho, o.batches);
@@ -128,7 +146,8 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, const
   return row;
 }
 
-std::vector<double> parse_list(const std::string& s) {
+std::vector<double> parse_list(const std::string& s, const char* option = "--dt",
+                               const char* what = "positive times in s") {
   std::vector<double> v;
   std::stringstream in(s);
   for (std::string item; std::getline(in, item, ',');) {
@@ -140,7 +159,7 @@ std::vector<double> parse_list(const std::string& s) {
       used = 0;
     }
     if (used != item.size() || !(x > 0))
-      throw std::invalid_argument("--dt must be a comma-separated list of positive times in s (got '" + s + "')");
+      throw std::invalid_argument(std::string(option) + " must be a comma-separated list of " + what + " (got '" + s + "')");
     v.push_back(x);
   }
   std::sort(v.begin(), v.end());
@@ -152,12 +171,16 @@ std::vector<double> parse_list(const std::string& s) {
 AccuracyOptions parse_accuracy_options(int argc, const char* const* argv, bool* help, std::string* help_text) {
   AccuracyOptions o;
   std::string dts = "1e-5,2e-5,5e-5,1e-4,2e-4,5e-4";
+  std::string autos;
   po::options_description d(
       "shearsim accuracy: the same state sheared by the same strain at several time steps.\n"
       "Any --section.key=value scene option overrides the checkpoint's configuration");
   d.add_options()("help,h", "this list")("from", po::value<std::string>(&o.from), "checkpoint to start from (required)")(
       "strain", po::value<double>(&o.strain)->default_value(o.strain), "strain sheared per run [1; > 0]")(
       "dt", po::value<std::string>(&dts)->default_value(dts), "time steps [s; comma-separated, > 0]; the smallest is the reference")(
+      "auto", po::value<std::string>(&autos),
+      "also runs with integration.dt = auto at these dt_safety values [1; comma-separated, in (0, 1)], one sample "
+      "interval per sample")(
       "samples", po::value<int>(&o.samples)->default_value(o.samples), "samples per run [1; >= 20]")(
       "batches", po::value<int>(&o.batches)->default_value(o.batches), "blocks of the batch-means error [1; >= 2]")(
       "threads", po::value<int>(&o.threads)->default_value(o.threads), "threads of the force passes [1; >= 1]")(
@@ -197,6 +220,11 @@ AccuracyOptions parse_accuracy_options(int argc, const char* const* argv, bool* 
     throw std::invalid_argument("--batches must be in [2, samples] (got " + std::to_string(o.batches) + ")");
   if (o.threads < 1) throw std::invalid_argument("--threads must be >= 1 (got " + std::to_string(o.threads) + ")");
   o.dts = parse_list(dts);
+  if (!autos.empty()) {
+    o.safeties = parse_list(autos, "--auto", "values in (0, 1)");
+    for (double v : o.safeties)
+      if (!(v < 1)) throw std::invalid_argument("--auto must list values in (0, 1) (got '" + autos + "')");
+  }
   return o;
 }
 
@@ -208,15 +236,21 @@ int run_accuracy(const AccuracyOptions& o) {
   std::vector<Row> rows;
   for (double dt : o.dts) {
     std::fprintf(stderr, "[accuracy] dt = %g s ...\n", dt);
-    rows.push_back(run_one(ck, c, dt, o));
+    rows.push_back(run_one(ck, c, dt, 0, o));
     std::fprintf(stderr, "[accuracy] dt = %g s: %s, %.1f s\n", dt, rows.back().status.c_str(), rows.back().wall);
+  }
+  for (double safety : o.safeties) {
+    std::fprintf(stderr, "[accuracy] dt = auto, safety %g ...\n", safety);
+    rows.push_back(run_one(ck, c, 0, safety, o));
+    std::fprintf(stderr, "[accuracy] dt = auto, safety %g: %s, mean dt %g s, %.1f s\n", safety,
+                 rows.back().status.c_str(), rows.back().dt, rows.back().wall);
   }
   const Row& ref = rows.front();
   auto err = [](const MeanSe& a, const MeanSe& r) { return std::abs(a.mean - r.mean); };
   auto tol = [](const MeanSe& a, const MeanSe& r) { return 2 * std::sqrt(a.se * a.se + r.se * r.se); };
-  std::printf("%-9s %-6s %9s %9s %10s | %9s %8s %8s | %10s %9s %9s | %10s %9s %9s | %10s %10s %7s\n", "dt_s", "status",
-              "steps", "wall_s", "s/strain", "n_C", "se", "|err|", "rho_EE_Pa", "se", "|err|", "tau_Pa", "se", "|err|",
-              "E_resid", "int_resid", "margin");
+  std::printf("%-9s %-8s %-6s %9s %9s %10s | %9s %8s %8s | %10s %9s %9s | %10s %9s %9s | %10s %10s %7s %7s\n", "dt_s",
+              "dt_mode", "status", "steps", "wall_s", "s/strain", "n_C", "se", "|err|", "rho_EE_Pa", "se", "|err|",
+              "tau_Pa", "se", "|err|", "E_resid", "int_resid", "margin", "net_mrg");
   double recommended = NAN;
   std::ofstream csv;
   if (!o.csv.empty()) {
@@ -224,23 +258,27 @@ int run_accuracy(const AccuracyOptions& o) {
     if (!csv) throw std::runtime_error("--csv: cannot write '" + o.csv + "'");
     csv.precision(10);
     csv << "dt_s,status,steps,wall_s,wall_s_per_strain,mean_nC,se_nC,err_nC,mean_rhoEE_Pa,se_rhoEE,err_rhoEE,"
-           "mean_shear_stress_Pa,se_shear_stress,err_shear_stress,energy_residual,integration_residual,max_margin\n";
+           "mean_shear_stress_Pa,se_shear_stress,err_shear_stress,energy_residual,integration_residual,max_margin,"
+           "dt_safety,max_network_margin\n";
   }
   for (const Row& r : rows) {
     const bool ok = r.status == "ok";
-    std::printf("%-9.3g %-6s %9lld %9.1f %10.1f | %9.5f %8.2g %8.2g | %10.4g %9.2g %9.2g | %10.4g %9.2g %9.2g | %10.2e %10.2e %7.3f\n",
-                r.dt, ok ? "ok" : r.status.substr(0, 6).c_str(), static_cast<long long>(r.steps), r.wall, r.per_strain,
+    char mode[32];
+    if (r.safety > 0) std::snprintf(mode, sizeof mode, "auto%g", r.safety);
+    else std::snprintf(mode, sizeof mode, "fixed");
+    std::printf("%-9.3g %-8s %-6s %9lld %9.1f %10.1f | %9.5f %8.2g %8.2g | %10.4g %9.2g %9.2g | %10.4g %9.2g %9.2g | %10.2e %10.2e %7.3f %7.3f\n",
+                r.dt, mode, ok ? "ok" : r.status.substr(0, 6).c_str(), static_cast<long long>(r.steps), r.wall, r.per_strain,
                 r.nc.mean, r.nc.se, err(r.nc, ref.nc), r.rho.mean, r.rho.se, err(r.rho, ref.rho), r.tau.mean, r.tau.se,
-                err(r.tau, ref.tau), r.spec_residual, r.integration_residual, r.max_margin);
+                err(r.tau, ref.tau), r.spec_residual, r.integration_residual, r.max_margin, r.max_network_margin);
     if (!ok) std::printf("          %s\n", r.status.c_str());
-    if (ok && ref.status == "ok" && err(r.nc, ref.nc) <= tol(r.nc, ref.nc) && err(r.rho, ref.rho) <= tol(r.rho, ref.rho) &&
+    if (ok && r.safety == 0 && ref.status == "ok" && err(r.nc, ref.nc) <= tol(r.nc, ref.nc) && err(r.rho, ref.rho) <= tol(r.rho, ref.rho) &&
         err(r.tau, ref.tau) <= tol(r.tau, ref.tau))
       recommended = r.dt;
     if (csv)
       csv << r.dt << "," << (ok ? "ok" : "not_ok") << "," << r.steps << "," << r.wall << "," << r.per_strain << ","
           << r.nc.mean << "," << r.nc.se << "," << err(r.nc, ref.nc) << "," << r.rho.mean << "," << r.rho.se << ","
           << err(r.rho, ref.rho) << "," << r.tau.mean << "," << r.tau.se << "," << err(r.tau, ref.tau) << ","
-          << r.spec_residual << "," << r.integration_residual << "," << r.max_margin << "\n";
+          << r.spec_residual << "," << r.integration_residual << "," << r.max_margin << "," << r.safety << "," << r.max_network_margin << "\n";
   }
   if (std::isfinite(recommended))
     std::printf("recommended dt: %g s (largest whose n_C, rho_EE and shear-stress means stay within 2 combined standard "

@@ -6,7 +6,8 @@
 // sqrt(B)), their deviation from the smallest dt, the energy residuals, the largest
 // stability margin and the wall time (SPEC section 6). A dt past the stability limit is
 // listed as refused. The recommended dt is the largest whose deviations all stay within
-// 2 sqrt(se_dt^2 + se_ref^2).
+// 2 sqrt(se_dt^2 + se_ref^2). With --auto, runs under integration.dt = auto (one sample interval
+// per sample) follow, each listed with its mean dt and compared with the same reference.
 #pragma once
 
 #include <string>
@@ -18,6 +19,7 @@ struct AccuracyOptions {
   std::string from;                 // checkpoint to start every run from
   double strain = 0.02;             // strain sheared per run
   std::vector<double> dts;          // s; sorted ascending, the first is the reference
+  std::vector<double> safeties;     // integration.dt = auto runs, one per dt_safety (after the fixed ones)
   int samples = 200;                // samples per run
   int batches = 10;                 // blocks for the batch-means error
   int threads = 1;

@@ -63,14 +63,23 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"protocol.decorrelate_dilation", &c.decorrelate_dilation, "1", "(0, 1)", "relative opening of Z0 in a cycle"},
       {"protocol.wall_speed", &c.wall_speed, "m/s", "> 0", "U, relative speed of the walls (each moves U/2)"},
       {"protocol.strain_target", &c.strain_target, "1", ">= 0", "strain of the final shear stage"},
-      {"integration.dt", &c.dt, "s", "> 0, below the stability limit", "time step of the shear stage"},
-      {"integration.dt_prepare", &c.dt_prepare, "s", ">= 0 (0: = dt)", "time step of the preparation stages"},
+      {"integration.dt", &c.dt_text, "s", "> 0, below the stability limit; or auto",
+       "time step of the shear stage; auto: dt_safety times the largest stable dt, planned per sample "
+       "interval of output.sample_strain"},
+      {"integration.dt_prepare", &c.dt_prepare, "s", ">= 0 (0: = dt; > 0 with dt = auto)",
+       "time step of the preparation stages"},
+      {"integration.dt_safety", &c.dt_safety, "1", "(0, 1)", "dt = auto: fraction of the largest stable dt"},
+      {"integration.dt_max", &c.dt_max, "s", ">= 0 (0: the single-contact limit at the overlap bound)",
+       "dt = auto: the largest dt taken"},
       {"neighbour.skin", &c.skin, "m", "> 0", "Verlet skin"},
       {"limits.max_overlap_ratio", &c.max_overlap_ratio, "1", "(0, 1)", "stop when delta / min(R) exceeds it"},
       {"limits.monitor_every", &c.monitor_every, "steps", ">= 1",
        "interval of the contact-network stability check (summed stiffness and damping per sphere)"},
       {"output.file", &c.output, "", "path", "HDF5 record"},
-      {"output.sample_every", &c.sample_every, "steps", ">= 0 (0: none)", "interval of the time series"},
+      {"output.sample_every", &c.sample_every, "steps", ">= 0 (0: none)",
+       "interval of the time series (with dt = auto: of the preparation stages)"},
+      {"output.sample_strain", &c.sample_strain, "1", "> 0 with dt = auto, else 0",
+       "dt = auto: strain between the shear stage's samples"},
       {"output.snapshot_every", &c.snapshot_every, "steps", ">= 0 (0: none)", "interval of full snapshots"},
       {"output.checkpoint_every", &c.checkpoint_every, "steps", ">= 0 (0: stage ends only)", "interval of checkpoints"},
       {"output.checkpoint", &c.checkpoint, "", "path", "checkpoint file (default <file>.ckpt.h5)"},
@@ -277,9 +286,33 @@ void validate(Config& c) {
           c.decorrelate_dilation);
   require(c.wall_speed > 0, "protocol.wall_speed", "> 0 m/s", c.wall_speed);
   require(c.strain_target >= 0, "protocol.strain_target", ">= 0", c.strain_target);
-  require(c.dt > 0, "integration.dt", "> 0 s", c.dt);
+  c.dt_auto = c.dt_text == "auto";
+  if (c.dt_auto) {
+    require(c.dt_prepare > 0, "integration.dt_prepare", "> 0 s when integration.dt = auto (the preparation keeps a fixed dt)",
+            c.dt_prepare);
+    c.dt = c.dt_prepare;
+    require(c.sample_strain > 0, "output.sample_strain",
+            "> 0 when integration.dt = auto (the shear stage is sampled at fixed strain)", c.sample_strain);
+  } else {
+    std::size_t used = 0;
+    double v = NAN;
+    try {
+      v = std::stod(c.dt_text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != c.dt_text.size()) bad("integration.dt", "a time in s or auto", "'" + c.dt_text + "'");
+    c.dt = v;
+    require(c.dt > 0, "integration.dt", "> 0 s", c.dt);
+    if (c.sample_strain != 0)
+      bad("output.sample_strain", "0 unless integration.dt = auto (a fixed dt samples every output.sample_every steps)",
+          num(c.sample_strain));
+  }
   require(c.dt_prepare >= 0, "integration.dt_prepare", ">= 0 s (0: same as dt)", c.dt_prepare);
   if (c.dt_prepare == 0) c.dt_prepare = c.dt;
+  require(c.dt_safety > 0 && c.dt_safety < 1, "integration.dt_safety", "in (0, 1)", c.dt_safety);
+  require(c.dt_max >= 0, "integration.dt_max", ">= 0 s (0: the single-contact limit at the overlap bound)", c.dt_max);
+  require(c.sample_strain >= 0, "output.sample_strain", ">= 0", c.sample_strain);
   require(c.skin > 0, "neighbour.skin", "> 0 m", c.skin);
   require(c.max_overlap_ratio > 0 && c.max_overlap_ratio < 1, "limits.max_overlap_ratio", "in (0, 1)", c.max_overlap_ratio);
   if (c.monitor_every < 1) bad("limits.monitor_every", ">= 1 steps", std::to_string(c.monitor_every));

@@ -40,8 +40,10 @@ struct Config {
   double wall_speed = 1e-3;     // m/s, U (relative wall speed)
   double strain_target = 30;    // shear strain of the final stage
   // [integration]
-  double dt = 1e-5;             // s, shear stage
+  std::string dt_text = "1e-5"; // integration.dt as written: seconds, or "auto"
   double dt_prepare = 0;        // s, preparation stages (0: same as dt)
+  double dt_safety = 0.5;       // integration.dt = auto: fraction of the stable dt
+  double dt_max = 0;            // s, integration.dt = auto: largest dt (0: the limit at the overlap bound)
   // [neighbour]
   double skin = 1e-3;           // m
   // [limits]
@@ -50,6 +52,7 @@ struct Config {
   // [output]
   std::string output = "run.h5";
   std::int64_t sample_every = 1000;      // steps; 0 = no time series
+  double sample_strain = 0;              // strain between shear-stage samples (integration.dt = auto)
   std::int64_t snapshot_every = 0;       // steps; 0 = no snapshots
   std::int64_t checkpoint_every = 0;     // steps; 0 = only at stage ends
   std::string checkpoint = "";           // path; "" = <output>.ckpt.h5
@@ -65,6 +68,8 @@ struct Config {
   double spin_us = 50;                   // us a waiting thread spins before it sleeps
 
   // Derived (filled by validate()).
+  bool dt_auto = false;  // integration.dt = auto (integrate/step_control.h)
+  double dt = 1e-5;      // s, the shear stage's fixed dt (under auto: dt_prepare, the first step's)
   double z0 = 0;         // m
   double phi_paper = 0;  // (V_mobile + V_wall inside the centre planes) / (X0 Y0 Z0)
   double phi_mobile = 0; // V_mobile / (X0 Y0 Z0)

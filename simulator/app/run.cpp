@@ -1,6 +1,8 @@
 #include "code_version.h"
 #include "simulator/app/run.h"
 
+#include "simulator/integrate/step_control.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,7 +61,7 @@ std::string dry_run_text(const Cli& cli) {
   // The margin is proportional to dt: probe at a dt far inside the limit, then scale.
   const double probe = 1e-12;
   auto e = make_engine(s.p, s.box, s.walls, probe, c.skin, c.max_overlap_ratio, c.contact);
-  const double dt_limit = probe / e->stability_margin(e->bound_sqrt_dr());
+  const double dt_limit = e->bound_dt();
   std::ostringstream o;
   o << "# shearsim --dry-run: resolved options\n" << cli.resolved_ini << "\n# derived\n[derived]\n";
   auto line = [&](const char* key, double v, const char* unit) {
@@ -73,7 +75,12 @@ std::string dry_run_text(const Cli& cli) {
   line("shear_rate", c.shear_rate, "1/s");
   if (c.contact.model == "sh") line("v_c", c.contact.v_c, "m/s");
   line("dt_limit", dt_limit, "s, single contact at the overlap bound limits.max_overlap_ratio");
-  line("dt_margin", std::max(c.dt, c.dt_prepare) / dt_limit, "max(dt, dt_prepare) / dt_limit, must be < 1");
+  line("dt_margin", std::max(c.dt, c.dt_prepare) / dt_limit,
+       c.dt_auto ? "dt_prepare / dt_limit, must be < 1" : "max(dt, dt_prepare) / dt_limit, must be < 1");
+  if (c.dt_auto) {
+    line("dt_auto_cap", auto_dt_cap(c, *e), "s, the largest dt integration.dt = auto takes");
+    line("sample_interval", c.sample_strain * c.z0 / c.wall_speed, "s of shear between samples");
+  }
   double sim_time = 0;
   for (const Segment& g : plan_segments(c, generated)) {
     std::string key = "steps_" + g.name;
@@ -81,6 +88,15 @@ std::string dry_run_text(const Cli& cli) {
       if (ch == ' ' || ch == '/') ch = '_';
     std::int64_t n = g.n_steps;
     std::string note;
+    if (g.end == Segment::End::kIntervals) {
+      const StepPlan fewest = plan_steps(g.interval, auto_dt_cap(c, *e));
+      n = g.n_intervals * fewest.steps;
+      note = "  # at least: " + std::to_string(g.n_intervals) + " sample intervals of >= " +
+             std::to_string(fewest.steps) + " steps (dt = auto, at most dt_auto_cap)";
+      sim_time += static_cast<double>(g.n_intervals) * g.interval;
+      o << key << " = " << n << note << "\n";
+      continue;
+    }
     if (g.end == Segment::End::kReachZ) {
       const double z_from = g.top_vz < 0 ? (g.name == "compress" ? s.walls.top_z : c.z0 * (1 + c.decorrelate_dilation))
                                          : c.z0;
@@ -113,13 +129,17 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     Walls walls;
     from_checkpoint(ck, p, box, walls);
     engine = make_engine(std::move(p), box, walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact);
+    if (c.dt_auto) auto_dt_cap(c, *engine);  // refuses a dt_max past the limit before anything is written
     engine->n_threads = c.threads;
     engine->spin_us = c.spin_us;
     restore_engine(*engine, ck);
+    if (ck.dt > 0) engine->dt = ck.dt;  // the next step's (older checkpoints: set by the protocol's segment)
     rng.set_state(ck.rng_state);
     rs.segment = ck.stage;
     rs.segment_step = ck.stage_step;
     rs.strain = ck.strain;
+    rs.interval_left = ck.interval_steps_left;
+    rs.intervals_done = ck.intervals_done;
     rs.audit.unpack(ck.accumulators);
     std::unique_ptr<formats::RecordWriter> w;
     if (c.sample_every > 0 || c.snapshot_every > 0) w = formats::RecordWriter::resume(c.output, ck.step);
@@ -132,6 +152,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
     engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
                          c.contact);
+    if (c.dt_auto) auto_dt_cap(c, *engine);  // refuses a dt_max past the limit before anything is written
     engine->n_threads = c.threads;
     engine->spin_us = c.spin_us;
     engine->setup_forces();

@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "formats/checkpoint.h"
+#include "simulator/integrate/step_control.h"
+#include "simulator/text.h"
 
 namespace sim {
 
@@ -52,14 +54,36 @@ std::vector<Segment> plan_segments(const Config& c, bool generated) {
                  steps_for_strain(c.decorrelate_strain, c.wall_speed, c.dt_prepare, z_open), {}});
     s.push_back({n + " close", kStageDecorrelate, c.dt_prepare, -c.compress_speed, 0, Segment::End::kReachZ, c.z0, 0, {}});
   }
-  s.push_back({"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kSteps, 0,
-               steps_for_strain(c.strain_target, c.wall_speed, c.dt, c.z0), {}});
+  if (c.dt_auto) {
+    Segment g{"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kIntervals, 0, 0, {}};
+    g.n_intervals = static_cast<std::int64_t>(std::ceil(c.strain_target / c.sample_strain - 1e-9));
+    g.interval = c.sample_strain * c.z0 / c.wall_speed;
+    g.dt_safety = c.dt_safety;
+    g.dt_cap = c.dt_max;
+    s.push_back(g);
+  } else {
+    s.push_back({"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kSteps, 0,
+                 steps_for_strain(c.strain_target, c.wall_speed, c.dt, c.z0), {}});
+  }
   return s;
 }
 
+double auto_dt_cap(const Config& c, const Engine& e) {
+  const double bound = e.bound_dt();
+  if (c.dt_max > bound)
+    throw std::invalid_argument("integration.dt_max = " + exact(c.dt_max) + " s is past the stability limit " + exact(bound) +
+                                " s of the stiffest contact allowed by limits.max_overlap_ratio = " +
+                                exact(c.max_overlap_ratio) + "; choose integration.dt_max <= " + exact(bound) +
+                                " s (or 0 for that limit)");
+  return c.dt_max > 0 ? c.dt_max : bound;
+}
+
 void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const std::string& path) {
-  formats::write_checkpoint(path, to_checkpoint(e, io.config_text, io.rng ? io.rng->state() : std::string(),
-                                                rs.segment, rs.segment_step, rs.strain, rs.audit));
+  formats::CheckpointData ck = to_checkpoint(e, io.config_text, io.rng ? io.rng->state() : std::string(), rs.segment,
+                                             rs.segment_step, rs.strain, rs.audit);
+  ck.interval_steps_left = rs.interval_left;
+  ck.intervals_done = rs.intervals_done;
+  formats::write_checkpoint(path, ck);
 }
 
 std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& cp) {
@@ -86,13 +110,22 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
   ContactSink sink;
   auto last_report = clock::now();
   const ContactParams scene_law = engine->contact;
-  for (; rs.segment < static_cast<std::int32_t>(segments.size()); ++rs.segment, rs.segment_step = 0) {
+  for (; rs.segment < static_cast<std::int32_t>(segments.size());
+       ++rs.segment, rs.segment_step = 0, rs.interval_left = 0, rs.intervals_done = 0) {
     const Segment& seg = segments[static_cast<std::size_t>(rs.segment)];
     ContactParams law = scene_law;
     if (!seg.model.empty()) law.model = seg.model;
     if (law.model != engine->contact.model) engine = with_contact_law(*engine, law);
     Engine& e = *engine;
-    e.dt = seg.dt;
+    const bool auto_dt = seg.end == Segment::End::kIntervals;
+    AutoDt control;
+    if (auto_dt) {
+      control.safety = seg.dt_safety;
+      control.cap = seg.dt_cap > 0 ? seg.dt_cap : e.bound_dt();
+      control.interval = seg.interval;
+    }
+    // (an interval under way keeps the dt it was planned with: the checkpoint's)
+    if (!auto_dt || rs.interval_left == 0) e.dt = seg.dt;
     set_shearing(e.walls, seg.wall_u);
     e.walls.top_vz = seg.top_vz;
     if (rs.segment_step == 0) rs.audit.segment_strain0 = rs.strain;
@@ -100,7 +133,11 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
     const std::int64_t seg_step0 = rs.segment_step;
     const double z_start = e.walls.top_z;
     auto done = [&] {
-      return seg.end == Segment::End::kSteps ? rs.segment_step >= seg.n_steps : e.walls.top_z == seg.target_z;
+      switch (seg.end) {
+        case Segment::End::kSteps: return rs.segment_step >= seg.n_steps;
+        case Segment::End::kIntervals: return rs.intervals_done >= seg.n_intervals;
+        default: return e.walls.top_z == seg.target_z;
+      }
     };
     try {
       while (!done()) {
@@ -109,17 +146,36 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
           const double left = seg.target_z - e.walls.top_z;
           e.walls.top_vz = std::abs(left) <= std::abs(seg.top_vz) * e.dt ? left / e.dt : std::copysign(std::abs(seg.top_vz), left);
         }
+        if (auto_dt && rs.interval_left == 0) {
+          const StepPlan plan = control.start(e.stable_dt_now());
+          rs.interval_left = plan.steps;
+          e.dt = plan.dt;
+        }
         const std::int64_t next = e.step_count + 1;
-        const bool tally = rec.wants_tally(next) || next % io.monitor_every == 0;
+        const bool sample_due = auto_dt && rs.interval_left == 1;
         const bool snap = rec.wants_snapshot(next);
+        const bool tally = (auto_dt ? sample_due || snap : rec.wants_tally(next)) || next % io.monitor_every == 0;
         if (snap) sink.clear();
         e.step(tally, snap ? &sink : nullptr);
         if (seg.end == Segment::End::kReachZ && std::abs(seg.target_z - e.walls.top_z) <= 1e-12 * seg.target_z)
           set_top_z(e.p, e.walls, seg.target_z);
         if (seg.wall_u > 0) rs.strain += seg.wall_u * e.dt / e.walls.top_z;
         ++rs.segment_step;
-        rec.after_step(e, rs.audit, seg.stage, rs.strain, seg.wall_u / e.walls.top_z, snap ? &sink : nullptr);
-        if (io.checkpoint_every > 0 && e.step_count % io.checkpoint_every == 0 && !done()) {
+        if (auto_dt && --rs.interval_left == 0) ++rs.intervals_done;
+        const Recorder::SampleClock clock = !auto_dt ? Recorder::SampleClock::kSteps
+                                            : sample_due ? Recorder::SampleClock::kNow
+                                                         : Recorder::SampleClock::kNotNow;
+        rec.after_step(e, rs.audit, seg.stage, rs.strain, seg.wall_u / e.walls.top_z, snap ? &sink : nullptr, clock);
+        if (auto_dt && tally && rs.interval_left > 0) {
+          // the packing stiffened within the interval: plan its rest again (the step just
+          // taken and its audit keep the dt they were made with)
+          const StepPlan plan = control.revise(e.dt, rs.interval_left, e.stable_dt());
+          if (plan.steps > 0) {
+            rs.interval_left = plan.steps;
+            e.dt = plan.dt;
+          }
+        }
+        if (io.checkpoint_every > 0 && !io.checkpoint_path.empty() && e.step_count % io.checkpoint_every == 0 && !done()) {
           rec.flush();
           save_checkpoint(e, rs, io, io.checkpoint_path);
           if (e.step_count == io.stop_at_step) return;
@@ -131,17 +187,21 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
             last_report = now;
             const double el = std::chrono::duration<double>(now - seg_start).count();
             const double sps = static_cast<double>(rs.segment_step - seg_step0) / std::max(el, 1e-9);
-            double frac;
-            if (seg.end == Segment::End::kSteps)
+            double frac, left_steps;
+            if (seg.end == Segment::End::kSteps) {
               frac = static_cast<double>(rs.segment_step) / static_cast<double>(std::max<std::int64_t>(seg.n_steps, 1));
-            else
+              left_steps = static_cast<double>(seg.n_steps - rs.segment_step);
+            } else if (auto_dt) {
+              frac = static_cast<double>(rs.intervals_done) / static_cast<double>(std::max<std::int64_t>(seg.n_intervals, 1));
+              left_steps = static_cast<double>(seg.n_intervals - rs.intervals_done) * seg.interval / e.dt;
+            } else {
               frac = std::abs(e.walls.top_z - z_start) / std::max(std::abs(seg.target_z - z_start), 1e-300);
-            const double left_steps = seg.end == Segment::End::kSteps
-                                          ? static_cast<double>(seg.n_steps - rs.segment_step)
-                                          : std::abs(seg.target_z - e.walls.top_z) / (std::abs(seg.top_vz) * e.dt);
+              left_steps = std::abs(seg.target_z - e.walls.top_z) / (std::abs(seg.top_vz) * e.dt);
+            }
             std::fprintf(stderr,
-                         "[%s] %5.1f%%  strain %.4f  z %.5f m  %.0f steps/s  %.3f us/particle-step  segment left %s\n",
-                         seg.name.c_str(), 100 * frac, rs.strain, e.walls.top_z, sps,
+                         "[%s] %5.1f%%  strain %.4f  z %.5f m  dt %.3g s  %.0f steps/s  %.3f us/particle-step  "
+                         "segment left %s\n",
+                         seg.name.c_str(), 100 * frac, rs.strain, e.walls.top_z, e.dt, sps,
                          1e6 / (sps * static_cast<double>(e.p.n_mobile)), duration(left_steps / sps).c_str());
           }
         }
@@ -152,6 +212,7 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
       bool finite = true;
       for (std::size_t i = 0; i < e.p.n_mobile && finite; ++i)
         finite = e.p.x[i].allFinite() && e.p.v[i].allFinite() && e.p.w[i].allFinite();
+      if (io.checkpoint_path.empty()) throw NumericalError(std::string(err.what()) + " (stage " + seg.name + ")");
       if (finite) {
         const std::string failed = io.checkpoint_path + ".failed.h5";
         save_checkpoint(e, rs, io, failed);
@@ -168,7 +229,8 @@ void run_protocol(std::unique_ptr<Engine>& engine, const std::vector<Segment>& s
     RunState next = rs;
     ++next.segment;
     next.segment_step = 0;
-    save_checkpoint(e, next, io, io.checkpoint_path);
+    next.interval_left = next.intervals_done = 0;
+    if (!io.checkpoint_path.empty()) save_checkpoint(e, next, io, io.checkpoint_path);
     if (io.progress_seconds > 0)
       std::fprintf(stderr, "[%s] done at step %lld, strain %.4f, z %.6f m\n", seg.name.c_str(),
                    static_cast<long long>(e.step_count), rs.strain, e.walls.top_z);

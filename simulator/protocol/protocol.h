@@ -30,7 +30,9 @@ inline constexpr std::int32_t kStageShear = 3;
 const char* stage_name(std::int32_t stage);
 
 struct Segment {
-  enum class End { kReachZ, kSteps };
+  // kIntervals: integration.dt = auto (integrate/step_control.h), n_intervals sample
+  // intervals of `interval` seconds each, dt chosen per interval.
+  enum class End { kReachZ, kSteps, kIntervals };
   std::string name;
   std::int32_t stage = 0;
   double dt = 0;
@@ -40,9 +42,18 @@ struct Segment {
   double target_z = 0;   // m, kReachZ
   std::int64_t n_steps = 0;  // kSteps
   std::string model;     // contact law of this segment ("" = the scene's contact.model)
+  std::int64_t n_intervals = 0;  // kIntervals
+  double interval = 0;           // s, kIntervals
+  double dt_safety = 0;          // kIntervals: fraction of the stable dt planned for
+  double dt_cap = 0;             // s, kIntervals: largest dt (0: the engine's bound_dt())
 };
 
 std::vector<Segment> plan_segments(const Config& c, bool generated);
+
+// The largest dt of the kIntervals segment: integration.dt_max, or when 0 the single-contact
+// limit at the overlap bound (Engine::bound_dt). Throws std::invalid_argument when dt_max is
+// past that limit.
+double auto_dt_cap(const Config& c, const Engine& e);
 
 // Where a run stands; all of it goes into checkpoints.
 struct RunState {
@@ -50,6 +61,10 @@ struct RunState {
   std::int64_t segment_step = 0;
   double strain = 0;
   Audit audit;
+  // kIntervals segments: steps left in the current sample interval (0: the next step starts
+  // one) and intervals done in the segment.
+  std::int64_t interval_left = 0;
+  std::int64_t intervals_done = 0;
   // Not checkpointed: what this process spent in shearing segments (wall time per strain).
   double shear_seconds = 0;
   double shear_strain = 0;
@@ -57,7 +72,7 @@ struct RunState {
 
 struct RunIo {
   std::string config_text;
-  std::string checkpoint_path;
+  std::string checkpoint_path;  // "" writes no checkpoints (the accuracy study's runs)
   std::int64_t checkpoint_every = 0;
   std::int64_t monitor_every = 100;  // a tallied step at least this often (stability check)
   double progress_seconds = 10;

@@ -118,10 +118,11 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
   row[kTangentialOther] = b.tangential_other;
   row[kIntegrationResidual] = b.integration_residual;
   row[kParticleStabilityMargin] = e.last_particle_margin;
+  row[kDt] = e.dt;
 }
 
 void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double strain, double shear_rate,
-                          const ContactSink* sink) {
+                          const ContactSink* sink, SampleClock clock) {
   const StepTally& t = e.tally;
   // Leapfrog form, like the dissipation terms (Engine::audit_powers): dt times this step's
   // power; prev_power is kept for the checkpoint layout.
@@ -135,7 +136,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
   a.max_overlap = std::max(a.max_overlap, t.max_overlap_ratio);
   a.n_clamped += static_cast<double>(t.n_clamped);
   const std::int64_t step = e.step_count;
-  if (wants_sample(step)) {
+  if (clock == SampleClock::kNow || (clock == SampleClock::kSteps && wants_sample(step))) {
     if (!a.e_ref_set) {
       const Energies en = energies(e);
       a.e_ref = en.e_n + en.e_t + en.e_k;
@@ -190,6 +191,7 @@ formats::CheckpointData to_checkpoint(const Engine& e, const std::string& config
   c.rng_state = rng_state;
   c.step = e.step_count;
   c.time = e.time;
+  c.dt = e.dt;
   c.stage = segment;
   c.stage_step = segment_step;
   const Particles& p = e.p;

@@ -73,9 +73,13 @@ class Recorder {
   bool wants_sample(std::int64_t step) const { return m_sample_every > 0 && step % m_sample_every == 0; }
   bool wants_snapshot(std::int64_t step) const { return m_snapshot_every > 0 && step % m_snapshot_every == 0; }
 
+  // When a sample row is due: every output.sample_every steps (kSteps), or where the caller's
+  // step control says (integration.dt = auto samples at fixed strain: kNow on the step that
+  // ends a sample interval, kNotNow on the others).
+  enum class SampleClock { kSteps, kNow, kNotNow };
   // After each engine step (or the set-up evaluation): integrates the audit and writes what is due.
   void after_step(const Engine& e, Audit& audit, std::int32_t stage, double strain, double shear_rate,
-                  const ContactSink* sink);
+                  const ContactSink* sink, SampleClock clock = SampleClock::kSteps);
   void flush();
   formats::RecordWriter* writer() { return m_writer.get(); }
   // Also hands every sample row to this function (the accuracy study collects them so).

@@ -275,6 +275,8 @@ TEST(Record, SchemaDocumentListsEveryPath) {
   for (const auto& o : kObservables) EXPECT_NE(doc.find(std::string("`") + o.name + "`"), std::string::npos) << o.name;
   for (const auto& s : kCheckpointDatasets) EXPECT_NE(doc.find(std::string("`") + s.path + "`"), std::string::npos) << s.path;
   for (const auto& a : kCheckpointScalars) EXPECT_NE(doc.find(std::string("`") + a.name + "`"), std::string::npos) << a.name;
+  for (const auto& a : kCheckpointOptionalScalars)
+    EXPECT_NE(doc.find(std::string("`") + a.name + "`"), std::string::npos) << a.name;
 }
 
 TEST(Record, WriterValidatesInput) {
