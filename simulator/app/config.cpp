@@ -192,6 +192,10 @@ Cli parse_command_line(int argc, const char* const* argv) {
   if (vm.count("output")) cli.config.output = vm["output"].as<std::string>();
   cli.dry_run = vm.count("dry-run") > 0;
   if (cli.dry_run && !cli.resume.empty()) throw std::invalid_argument("--dry-run takes a new run (--config), not --resume");
+  if (!cli.resume.empty() && vm.count("config"))
+    throw std::invalid_argument("--resume takes no --config (got '" + config_file +
+                                "'): the checkpoint holds the run's configuration; change what may change with "
+                                "--section.key=value");
   if (cli.resume.empty()) {
     validate(cli.config);
     cli.resolved_ini = resolved_text(table);

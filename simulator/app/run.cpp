@@ -3,10 +3,12 @@
 
 #include "simulator/integrate/step_control.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -51,6 +53,48 @@ Config checkpoint_config(const std::string& config_text, const std::vector<std::
   Config c = parse_ini_text(text, overrides, ini);
   if (!c.start_file.empty()) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
   return c;
+}
+
+namespace {
+// "section.key" -> value of a resolved INI text (as resolved_text writes it).
+std::map<std::string, std::string> resolved_values(const std::string& ini) {
+  std::map<std::string, std::string> out;
+  std::string section;
+  for (const std::string& line : split_lines(ini)) {
+    if (line.front() == '[') {
+      section = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) out[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return out;
+}
+}  // namespace
+
+const std::vector<std::string>& resume_safe_keys() {
+  static const std::vector<std::string> keys = {
+      "protocol.strain_target", "output.sample_every",     "output.snapshot_every", "output.checkpoint_every",
+      "output.progress_seconds", "limits.monitor_every",   "run.threads",           "run.spin_us"};
+  return keys;
+}
+
+void check_resume_overrides(const std::string& config_text, const std::vector<std::string>& overrides) {
+  std::string before, after;
+  checkpoint_config(config_text, {}, &before);
+  checkpoint_config(config_text, overrides, &after);
+  const auto a = resolved_values(before), b = resolved_values(after);
+  const auto& safe = resume_safe_keys();
+  for (const auto& [key, value] : b) {
+    const auto it = a.find(key);
+    const std::string old = it == a.end() ? std::string("(unset)") : it->second;
+    if (old == value || std::find(safe.begin(), safe.end(), key) != safe.end()) continue;
+    std::string allowed;
+    for (const auto& k : safe) allowed += (allowed.empty() ? "" : ", ") + k;
+    throw std::invalid_argument("--resume: " + key + " = " + value + " differs from the checkpoint's " + key + " = " +
+                                old + "; a resumed run keeps the scene, physics and outputs it started with (only " +
+                                allowed + " may change)");
+  }
 }
 
 std::string dry_run_text(const Cli& cli) {
@@ -122,6 +166,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   Rng rng(0);
   if (!cli.resume.empty()) {
     const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
+    check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
     c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &ini);
     generated = c.start_file.empty();
     Particles p;

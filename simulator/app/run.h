@@ -36,6 +36,13 @@ struct RunHooks {
 // runs started from a file, Z0, phi and Vc are derived from that file again.
 Config checkpoint_config(const std::string& config_text, const std::vector<std::string>& overrides, std::string* ini);
 
+// The keys a --resume may change: what runs next and how it is written, never the scene, the
+// physics, the time step or where the record and checkpoint are.
+const std::vector<std::string>& resume_safe_keys();
+// Throws std::invalid_argument naming the first key outside resume_safe_keys() whose value
+// the overrides change (the new value and the checkpoint's).
+void check_resume_overrides(const std::string& config_text, const std::vector<std::string>& overrides);
+
 // --dry-run: the resolved options and the derived quantities as "key = value" lines (Z0, both
 // phi conventions, shear rate, Vc, the single-contact dt limit at the overlap bound, the steps
 // of each stage); builds the start state to know them but runs nothing. Throws as a run would.

@@ -309,3 +309,41 @@ TEST(TinyScene, TwoThreadsAreReproducibleAndSkinIndependent) {
   expect_same_state(final_state("t2_a"), final_state("t2_b"));
   expect_same_state(final_state("t2_a"), final_state("t2_c"));
 }
+
+// Issue 11, item 4: a resume that would change the physics (here the friction law and mu0,
+// which the run would have used while /parameters kept the old ones) or that names a --config
+// is refused, naming the key and both values; the safe keys may change, and the change is in
+// the checkpoints written after it.
+TEST(Resume, RefusesChangedPhysicsAndAConfigAcceptsTheSafeKeys) {
+  RunHooks cut;
+  cut.stop_after_segment = [](const RunState& rs) { return rs.segment == 1; };  // after the compression
+  run_simulation(tiny_cli("rs", {"protocol.strain_target=0.002"}), cut);
+  const std::string ck = scratch("rs.ckpt.h5").string();
+  auto refusal = [&](std::vector<std::string> extra) -> std::string {
+    std::vector<std::string> args = {"shearsim", "--resume", ck};
+    for (auto& e : extra) args.push_back(e);
+    std::vector<const char*> argv;
+    for (auto& a : args) argv.push_back(a.c_str());
+    try {
+      run_simulation(parse_command_line(static_cast<int>(argv.size()), argv.data()));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const auto before = fs::last_write_time(ck);
+  const std::string m = refusal({"--contact.model=ch", "--contact.mu0=0.2"});
+  EXPECT_NE(m.find("--resume: contact.model = ch differs from the checkpoint's contact.model = sh"), std::string::npos)
+      << m;
+  EXPECT_NE(refusal({"--contact.mu0=0.2"}).find("contact.mu0 = 0.2 differs from the checkpoint's contact.mu0 = 1"),
+            std::string::npos);
+  EXPECT_NE(refusal({"--integration.dt=1e-5"}).find("integration.dt"), std::string::npos);
+  EXPECT_NE(refusal({"--output.file=/tmp/elsewhere.h5"}).find("output.file"), std::string::npos);
+  EXPECT_NE(refusal({"--config", kTiny}).find("--resume takes no --config"), std::string::npos);
+  EXPECT_EQ(fs::last_write_time(ck), before);  // nothing ran, nothing was rewritten
+  // a value equal to the checkpoint's is no change
+  EXPECT_EQ(refusal({"--contact.model=sh", "--protocol.strain_target=0.004", "--output.progress_seconds=0"}), "");
+  const formats::CheckpointData after = formats::read_checkpoint(ck);
+  EXPECT_NE(after.config_text.find("strain_target = 0.004"), std::string::npos);
+  EXPECT_NEAR(after.strain, 0.004, 1e-5);  // the new target was run to
+}
