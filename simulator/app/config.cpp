@@ -85,7 +85,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"output.checkpoint", &c.checkpoint, "", "path", "checkpoint file (default <file>.ckpt.h5)"},
       {"output.progress_seconds", &c.progress_seconds, "s", ">= 0 (0: quiet)", "wall time between progress lines"},
       {"start.file", &c.start_file, "", "path", "start from this packing instead of generating one"},
-      {"start.format", &c.start_format, "", "lammps | extxyz", "format of start.file"},
+      {"start.format", &c.start_format, "", "lammps | extxyz | checkpoint",
+       "format of start.file (checkpoint: the state of a shearsim checkpoint, e.g. a shared preparation)"},
       {"start.units", &c.start_units, "", "si | cgs", "unit system of a LAMMPS data file"},
       {"start.bottom_type", &c.bottom_type, "1", "atom type", "atom type of the bottom-wall spheres"},
       {"start.top_type", &c.top_type, "1", "atom type", "atom type of the top-wall spheres"},
@@ -328,7 +329,8 @@ void validate(Config& c) {
   if (c.checkpoint.empty()) c.checkpoint = c.output + ".ckpt.h5";
   if (c.threads < 1 || c.threads > 32) bad("run.threads", "1 to 32", std::to_string(c.threads));
   if (!(c.spin_us >= 0) || !std::isfinite(c.spin_us)) bad("run.spin_us", ">= 0 us", num(c.spin_us));
-  if (c.start_format != "lammps" && c.start_format != "extxyz") bad("start.format", "lammps or extxyz", "'" + c.start_format + "'");
+  if (c.start_format != "lammps" && c.start_format != "extxyz" && c.start_format != "checkpoint")
+    bad("start.format", "lammps, extxyz or checkpoint", "'" + c.start_format + "'");
   if (c.start_units != "si" && c.start_units != "cgs") bad("start.units", "si or cgs", "'" + c.start_units + "'");
   if (c.phi_convention != "paper" && c.phi_convention != "mobile")
     bad("scene.phi_convention", "paper or mobile", "'" + c.phi_convention + "'");

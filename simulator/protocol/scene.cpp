@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "formats/checkpoint.h"
 #include "simulator/start_file.h"
 
 namespace sim {
@@ -161,10 +162,40 @@ StartConfig to_start_config(const Particles& p, const Box& box, const Walls& w, 
   return sc;
 }
 
+StartConfig start_config_of_checkpoint(const std::string& path) {
+  const formats::CheckpointData ck = formats::read_checkpoint(path);
+  StartConfig sc;
+  const std::size_t n = ck.id.size();
+  sc.id = ck.id;
+  sc.type = ck.type;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = ck.radius[k];
+    sc.diameter.push_back(2 * r);
+    const double vol = 4.0 / 3.0 * kPi * r * r * r;
+    const bool mobile = static_cast<std::int64_t>(k) < ck.n_mobile;
+    sc.density.push_back(mobile ? ck.mass[k] / vol : 1000.0);  // wall spheres: any density (they are kinematic)
+    for (int a = 0; a < 3; ++a) {
+      double x = ck.position[3 * k + a];
+      if (a < 2) {
+        const double l = a == 0 ? ck.box_x : ck.box_y;
+        x -= l * std::floor(x / l);
+      }
+      sc.position.push_back(x);
+      sc.velocity.push_back(mobile ? ck.velocity[3 * k + a] : 0.0);
+      sc.omega.push_back(mobile ? ck.spin[3 * k + a] : 0.0);
+    }
+  }
+  sc.hi[0] = ck.box_x;
+  sc.hi[1] = ck.box_y;
+  sc.lo[2] = -1;
+  sc.hi[2] = ck.top_z + 1;
+  return sc;
+}
+
 Scene scene_from_file(Config& c) {
-  const StartConfig f = c.start_format == "lammps"
-                            ? read_lammps_data(c.start_file, parse_unit_system(c.start_units, "start.units"))
-                            : read_extxyz(c.start_file);
+  const StartConfig f = c.start_format == "lammps" ? read_lammps_data(c.start_file, parse_unit_system(c.start_units, "start.units"))
+                        : c.start_format == "checkpoint" ? start_config_of_checkpoint(c.start_file)
+                                                         : read_extxyz(c.start_file);
   Scene s;
   s.box = {f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]};
   c.box_x = s.box.lx;

@@ -4,9 +4,12 @@
 // random without overlap (random sequential addition) between the walls of an oversized box of
 // height Z_init = Z0 phi_mobile / phi_init; walls are square lattices of spacing d of spheres of
 // diameter d at z = 0 and z = Z_init (SPEC sections 2-3).
-// scene_from_file: a LAMMPS data file (atom_style sphere) or extended XYZ, wall spheres told
-// apart by their atom types; the bottom wall is moved to z = 0 and Z0, phi, the shear rate
-// and (with slipperiness) Vc are derived from the packing and written back into the Config.
+// scene_from_file: a LAMMPS data file (atom_style sphere), extended XYZ, or a shearsim
+// checkpoint (start.format = checkpoint: positions, velocities and spins of its state, types
+// 3 and 4 its walls; its tangential histories, counters and configuration are not taken), wall
+// spheres told apart by their atom types; the bottom wall is moved to z = 0 and Z0, phi, the
+// shear rate and (with slipperiness) Vc are derived from the packing and written back into
+// the Config. So one prepared packing can start runs of different physics.
 #pragma once
 
 #include "simulator/app/config.h"
@@ -24,6 +27,8 @@ struct Scene {
 
 Scene generate_scene(const Config& c, Rng& rng);
 Scene scene_from_file(Config& c);
+// The state of a checkpoint as a start configuration (x and y folded into the box).
+StartConfig start_config_of_checkpoint(const std::string& path);
 
 // Fills derived mass data (inverse mass and inertia) from radius and mass.
 void finish_particles(Particles& p);

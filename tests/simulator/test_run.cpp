@@ -347,3 +347,35 @@ TEST(Resume, RefusesChangedPhysicsAndAConfigAcceptsTheSafeKeys) {
   EXPECT_NE(after.config_text.find("strain_target = 0.004"), std::string::npos);
   EXPECT_NEAR(after.strain, 0.004, 1e-5);  // the new target was run to
 }
+
+// start.format = checkpoint: one prepared packing starts runs of other physics (the sweep
+// workflow's shared preparation). The new run has the checkpoint's walls, Z0 and phi, its
+// spheres where the checkpoint had them (x, y folded into the box) with their velocities, and
+// its own contact law; a file that is no checkpoint is refused as a file error.
+TEST(TinyScene, StartsFromAPreparedCheckpointWithAnotherContactLaw) {
+  run_simulation(tiny_cli("prep", {"contact.model=ch", "protocol.strain_target=0"}));
+  const formats::CheckpointData ck = final_state("prep");
+  ASSERT_EQ(ck.stage, 3);  // after the (zero-strain) shear segment: compressed and at rest
+  const StartConfig sc = start_config_of_checkpoint(scratch("prep.ckpt.h5").string());
+  ASSERT_EQ(sc.size(), ck.id.size());
+  for (std::size_t k = 0; k < sc.size(); ++k) {
+    EXPECT_EQ(sc.position[3 * k + 2], ck.position[3 * k + 2]);
+    EXPECT_GE(sc.position[3 * k], 0.0);
+    EXPECT_LT(sc.position[3 * k], ck.box_x);
+    const double dx = ck.position[3 * k] - sc.position[3 * k];
+    EXPECT_NEAR(dx / ck.box_x, std::round(dx / ck.box_x), 1e-12);  // the same place up to a period
+    if (static_cast<std::int64_t>(k) < ck.n_mobile) EXPECT_EQ(sc.velocity[3 * k], ck.velocity[3 * k]);
+  }
+  const auto s = run_simulation(tiny_cli("from_ckpt", {"start.file=" + scratch("prep.ckpt.h5").string(),
+                                                       "start.format=checkpoint", "contact.model=sh",
+                                                       "contact.slipperiness=0.1", "protocol.strain_target=0.002"}));
+  EXPECT_NEAR(s.config.z0, ck.top_z, 1e-15);
+  EXPECT_NEAR(s.config.phi, 0.671, 1e-12);
+  EXPECT_NEAR(s.strain, 0.002, 1e-4);
+  EXPECT_GT(s.config.contact.v_c, 0);  // Vc from Sl and the file's Z0
+  formats::RecordReader r(scratch("from_ckpt.h5").string());
+  EXPECT_EQ(r.header().n_mobile, ck.n_mobile);
+  for (double v : r.observable("n_C").value) EXPECT_GT(v, 4.0);  // a jammed packing from the first sample
+  EXPECT_THROW(run_simulation(tiny_cli("not_ckpt", {"start.file=" + kTiny, "start.format=checkpoint"})),
+               formats::FormatError);
+}

@@ -1,0 +1,4 @@
+# The sweep workflow (workflow/Snakefile) run for real on the tiny grid, killed and rerun.
+add_test(NAME Workflow.TinyGridKilledAndRerunRedoesOnlyTheMissingWork
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_tiny_grid.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Workflow.TinyGridKilledAndRerunRedoesOnlyTheMissingWork PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Pictures of a state diagram from `quakes diagram` CSV (the paper's Figs. 2a, 3a/b, 4).
+
+    plot_diagram.py diagram.csv diagram.png
+
+One row of panels: mean n_C, mean rho_EE and C(drho_EE, dn_C) against the friction parameter
+(Sl for sh, log axis; mu0 for ch), one line per phi, error bars the standard error over seeds,
+each point's marker the majority regime. Needs Debian's python3-matplotlib.
+"""
+import csv
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MARKERS = {  # quakes' regime names (quakes/analysis/regime.cpp)
+    "full_friction": ("s", "full friction"),
+    "type_I_quaking": ("^", "Type-I quaking"),
+    "mixed": ("D", "mixed"),
+    "type_II_quaking": ("v", "Type-II quaking"),
+    "fully_unjammed": ("o", "fully unjammed"),
+    "free_slipping": ("P", "free slipping"),
+}
+
+
+def read(path):
+    rows = []
+    with open(path) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    for r in csv.DictReader(lines):
+        rows.append(r)
+    return rows
+
+
+def num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit("usage: plot_diagram.py diagram.csv diagram.png")
+    rows = read(sys.argv[1])
+    if not rows:
+        sys.exit(f"{sys.argv[1]}: no grid points")
+    control = rows[0]["control"]
+    panels = [("mean_nC", "se_nC", "mean n_C"), ("mean_rhoEE", "se_rhoEE", "mean rho_EE (Pa)"),
+              ("mean_C", "se_C", "C(drho_EE, dn_C)")]
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6))
+    phis = sorted({r["phi"] for r in rows}, key=float)
+    seen = set()
+    for phi in phis:
+        sub = sorted((r for r in rows if r["phi"] == phi), key=lambda r: num(r["control_value"]))
+        xs = [num(r["control_value"]) for r in sub]
+        for ax, (m, se, label) in zip(axes, panels):
+            ys = [num(r[m]) for r in sub]
+            es = [0 if math.isnan(num(r[se])) else num(r[se]) for r in sub]
+            line = ax.errorbar(xs, ys, yerr=es, lw=1, capsize=2, label=f"phi = {float(phi):.3f}")
+            for x, y, r in zip(xs, ys, sub):
+                mk, name = MARKERS.get(r["regime"], ("x", r["regime"]))
+                ax.plot([x], [y], mk, color=line[0].get_color(), ms=6,
+                        label=name if (ax is axes[0] and name not in seen) else None)
+                if ax is axes[0]:
+                    seen.add(name)
+            ax.set_xlabel("Sl" if control == "Sl" else control)
+            ax.set_ylabel(label)
+            if control == "Sl" and all(x > 0 for x in xs):
+                ax.set_xscale("log")
+            if m == "mean_rhoEE" and all(y > 0 for y in ys if not math.isnan(y)):
+                ax.set_yscale("log")
+    axes[-1].axhline(0, color="0.6", lw=0.5)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{sys.argv[1]}: {len(rows)} grid points; markers: majority regime over seeds", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(sys.argv[2], dpi=120)
+
+
+if __name__ == "__main__":
+    main()
