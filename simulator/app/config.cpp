@@ -1,6 +1,7 @@
 #include "simulator/app/config.h"
 
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -327,6 +328,17 @@ void validate(Config& c) {
   require(c.progress_seconds >= 0, "output.progress_seconds", ">= 0 s", c.progress_seconds);
   if (c.output.empty()) bad("output.file", "a path", "''");
   if (c.checkpoint.empty()) c.checkpoint = c.output + ".ckpt.h5";
+  // Outputs that are the same file as another output or as the input would overwrite it.
+  auto same_file = [](const std::string& a, const std::string& b) {
+    std::error_code ec;
+    return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+  };
+  if (same_file(c.checkpoint, c.output))
+    bad("output.checkpoint", "another file than output.file", "'" + c.checkpoint + "', which is output.file");
+  if (!c.start_file.empty() && same_file(c.output, c.start_file))
+    bad("output.file", "another file than start.file", "'" + c.output + "', which is start.file");
+  if (!c.start_file.empty() && same_file(c.checkpoint, c.start_file))
+    bad("output.checkpoint", "another file than start.file", "'" + c.checkpoint + "', which is start.file");
   if (c.threads < 1 || c.threads > 32) bad("run.threads", "1 to 32", std::to_string(c.threads));
   if (!(c.spin_us >= 0) || !std::isfinite(c.spin_us)) bad("run.spin_us", ">= 0 us", num(c.spin_us));
   if (c.start_format != "lammps" && c.start_format != "extxyz" && c.start_format != "checkpoint")

@@ -230,6 +230,30 @@ TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
     EXPECT_NE(std::string(e.what()).find("integration.dt"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(scratch("dt.h5")));
+  // outputs that are the same file as another output or the input (issue 11, item 1): the
+  // checkpoint would have replaced the record, the run would overwrite its own start packing
+  auto paths_message = [](const std::string& output, const std::string& checkpoint, const std::string& start) {
+    std::vector<std::string> args = {"shearsim", "--config", kTiny, "--output.file=" + output,
+                                     "--output.checkpoint=" + checkpoint};
+    if (!start.empty()) args.insert(args.end(), {"--start.file=" + start, "--start.format=checkpoint"});
+    std::vector<const char*> argv;
+    for (auto& a : args) argv.push_back(a.c_str());
+    try {
+      parse_command_line(static_cast<int>(argv.size()), argv.data());
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string rec = scratch("paths.h5").string(), ck = scratch("paths.ckpt.h5").string();
+  EXPECT_NE(paths_message(rec, rec, "").find("output.checkpoint must be another file than output.file (got '"),
+            std::string::npos);
+  EXPECT_NE(paths_message(rec, scratch("x/../paths.h5").string(), "").find("output.checkpoint must be another file"),
+            std::string::npos);  // the same file spelled otherwise
+  EXPECT_NE(paths_message(rec, ck, ck).find("output.checkpoint must be another file than start.file"), std::string::npos);
+  EXPECT_NE(paths_message(ck, scratch("other.ckpt.h5").string(), ck).find("output.file must be another file than start.file"),
+            std::string::npos);
+  EXPECT_EQ(paths_message(rec, ck, ""), "");
   // an unreadable start file
   Cli from_file = tiny_cli("nofile", {"start.file=/nonexistent/packing.data"});
   EXPECT_ANY_THROW(run_simulation(from_file));
