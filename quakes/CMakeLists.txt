@@ -13,6 +13,7 @@ add_library(quakes_core STATIC
   analysis/steady.cpp
   analysis/spectrum.cpp
   analysis/stats.cpp
+  analysis/diagram.cpp
   io/run.cpp
   io/sha256.cpp
   io/json.cpp
@@ -20,7 +21,9 @@ add_library(quakes_core STATIC
   io/catalog_export.cpp
   io/event_export.cpp
   app/options.cpp
-  app/commands.cpp)
+  app/analysis.cpp
+  app/commands.cpp
+  app/diagram_command.cpp)
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
 target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options)

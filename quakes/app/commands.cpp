@@ -10,6 +10,7 @@
 
 #include "formats/catalog.h"
 #include "quakes/analysis/errors.h"
+#include "quakes/app/analysis.h"
 #include "quakes/io/catalog_export.h"
 #include "quakes/io/event_export.h"
 #include "quakes/io/json.h"
@@ -24,40 +25,6 @@ namespace quakes {
 std::string toolkit_version() { return CODE_VERSION; }
 
 namespace {
-
-// Everything the per-run commands share: the run, its identity, increments and events.
-struct Analysis {
-  Run run;
-  InputIdentity id;
-  IncrementResult inc;
-  DetectResult det;
-  double mean_mu = 0;
-  double max_inertia = 0;        // largest finite inertia number
-  std::size_t n_inertia_inf = 0; // samples with P <= 0
-  SteadyResult steady;
-  QuasiStatic qs;
-  ReleaseResult rel;
-};
-
-Analysis analyse(const std::string& path, const Options& o, bool with_events) {
-  Analysis a;
-  a.run = read_run(path);
-  a.id.sha256 = sha256_file(path, &a.id.bytes);
-  const Run& r = a.run;
-  a.inc = compute_increments(r.strain, r.n_C, r.rho_EE, o.inc);
-  if (with_events) {
-    a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
-    a.rel = detect_releases(r.strain, r.n_C, r.rho_EE, o.inc, o.det, a.det, o.reg.release_type_sigma);
-  }
-  a.mean_mu = mean(r.mean_mu);
-  a.steady = steady_state(r.strain, r.n_C, r.rho_EE, r.shear_stress, o.steady);
-  a.qs = quasi_static(r.inertia_number, o.steady);
-  for (double v : r.inertia_number) {
-    if (std::isfinite(v)) a.max_inertia = std::max(a.max_inertia, v);
-    else ++a.n_inertia_inf;
-  }
-  return a;
-}
 
 std::vector<ParamEntry> derived_entries(const Analysis& a, bool with_events) {
   const Run& r = a.run;
@@ -136,8 +103,6 @@ void json_releases(JsonWriter& j, const Analysis& a) {
   j.field("n_type2_without_event", r.n_type2_without_event).end_object();
 }
 
-void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from) { to.insert(to.end(), from.begin(), from.end()); }
-
 // A parameter's text as a JSON value: a number or boolean when it is one, else a string.
 void json_param_value(JsonWriter& j, const std::string& v) {
   if (v == "true" || v == "false") {
@@ -172,51 +137,13 @@ void json_input(JsonWriter& j, const Analysis& a) {
   j.field("toolkit_version", toolkit_version());
 }
 
-std::string csv_parameter_lines(const std::vector<ParamEntry>& ps) {
-  std::string s;
-  for (const auto& p : ps)
-    s += "# [" + p.section + "] " + p.key + " = " + p.value + (p.unit.empty() ? "" : " (" + p.unit + ")") + "\n";
-  return s;
-}
-
-// Writes text to the -o file (atomically) or to stdout.
-void emit(const Options& o, const std::string& text, OutputSet* extra = nullptr) {
-  OutputSet local;
-  OutputSet& out = extra ? *extra : local;
-  if (!o.output.empty()) out.add_text(o.output, text);
-  out.commit();
-  if (o.output.empty()) std::fwrite(text.data(), 1, text.size(), stdout);
-}
-
-double frac_below(const std::vector<double>& x, double level) {
-  if (x.empty()) return 0.0;
-  std::size_t n = 0;
-  for (double v : x) n += v < level;
-  return static_cast<double>(n) / static_cast<double>(x.size());
-}
-
-RegimeResult regime_of(const Analysis& a, const Options& o) {
-  RegimeInput in;
-  in.frac_below = a.inc.frac_below;
-  in.cdf_ci_low = a.inc.ci_low;
-  in.cdf_ci_high = a.inc.ci_high;
-  in.n_type1 = a.det.n_type1;
-  in.n_type2 = a.det.n_type2;
-  in.n_release1 = a.rel.n_type1_without_event;
-  in.n_release2 = a.rel.n_type2_without_event;
-  in.mean_mu = a.mean_mu;
-  in.strain_span = a.run.strain.back() - a.run.strain.front();
-  return classify_regime(in, o.reg);
-}
-
 // ---------------------------------------------------------------------------------------
 
-// Every parameter behind an output: the increments', then the given sections', then the
-// numbers derived from the run (with or without the detection's).
+// Every parameter behind an output: option_parameters, then the numbers derived from the
+// run (with or without the detection's).
 template <class... Sections>
 std::vector<ParamEntry> parameters_of(const Options& o, const Analysis& a, bool with_detection, const Sections&... s) {
-  std::vector<ParamEntry> ps = o.inc.entries();
-  (append(ps, s.entries()), ...);
+  std::vector<ParamEntry> ps = option_parameters(o, s...);
   append(ps, derived_entries(a, with_detection));
   return ps;
 }
@@ -637,6 +564,7 @@ void run_command(const Options& o) {
   else if (o.command == "catalog") cmd_catalog(o);
   else if (o.command == "summary") cmd_summary(o);
   else if (o.command == "export") cmd_export(o);
+  else if (o.command == "diagram") cmd_diagram(o);
   else throw InputError("unknown command '" + o.command + "'");
 }
 

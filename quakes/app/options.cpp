@@ -24,6 +24,7 @@ const char* kUsage =
     "  stats       CCDFs, power-law fits, model comparison, b-value, threshold sweep (JSON)\n"
     "  catalog     HDF5 event catalog and its CSV twin\n"
     "  summary     one line per run; --json: one JSON object per run\n"
+    "  diagram     runs grouped into state-diagram points (phi, model, Sl or mu0): seeds combined (CSV)\n"
     "  export      particles of events before and after (extended XYZ, LAMMPS dumps) for OVITO\n"
     "`quakes <command> --help` lists the options of a command.";
 
@@ -77,21 +78,25 @@ Options parse_command_line(int argc, char** argv) {
     o.help_text = kUsage;
     return o;
   }
-  const std::vector<std::string> known = {"increments", "detect", "regime", "spectrum", "stats", "catalog", "summary", "export"};
+  const std::vector<std::string> known = {"increments", "detect", "regime", "spectrum", "stats",
+                                          "catalog", "summary", "export", "diagram"};
   if (std::find(known.begin(), known.end(), o.command) == known.end())
     throw InputError("unknown command '" + o.command + "' (expected increments, detect, regime, spectrum, stats, "
-                     "catalog, summary or export; see quakes --help)");
+                     "catalog, summary, export or diagram; see quakes --help)");
   const std::string& c = o.command;
   const bool uses_inc = c != "spectrum", uses_det = c != "spectrum" && c != "increments";
-  const bool uses_steady = c == "regime" || c == "summary" || c == "catalog";
-  const bool uses_reg = c == "regime" || c == "summary", uses_spec = c == "spectrum", uses_stats = c == "stats";
+  const bool many_inputs = c == "summary" || c == "diagram";
+  const bool uses_steady = c == "regime" || c == "summary" || c == "catalog" || c == "diagram";
+  const bool uses_reg = c == "regime" || c == "summary" || c == "diagram";
+  const bool uses_spec = c == "spectrum", uses_stats = c == "stats";
 
   std::string sweep;
   po::options_description general("general");
   general.add_options()("help,h", "this help")("output,o", po::value(&o.output),
-                                                c == "catalog"  ? "HDF5 catalog to write (required)"
-                                                : c == "export" ? "directory to write (default: <record stem>_export)"
-                                                                : "file to write instead of stdout");
+                                                c == "catalog"   ? "HDF5 catalog to write (required)"
+                                                : c == "export"  ? "directory to write (default: <record stem>_export)"
+                                                : c == "diagram" ? "CSV file to write instead of stdout"
+                                                                 : "file to write instead of stdout");
   if (c == "increments")
     general.add_options()("series", po::value(&o.series_out), "CSV of the increment series to write")(
         "cdf", po::value(&o.cdf_out), "CSV of the CDF of drho_EE/mean(rho_EE) to write");
@@ -169,7 +174,7 @@ Options parse_command_line(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::ostringstream ss;
-    ss << "usage: quakes " << c << " [options] RECORD" << (c == "summary" ? "..." : "")
+    ss << "usage: quakes " << c << " [options] RECORD" << (many_inputs ? "..." : "")
        << (c == "export" ? " (--event K | --all)" : "") << "\n" << all;
     o.help = true;
     o.help_text = ss.str();
@@ -177,7 +182,7 @@ Options parse_command_line(int argc, char** argv) {
   }
   if (uses_stats) o.stats.sweep = parse_list(sweep, "stats.sweep");
   if (o.inputs.empty()) throw InputError("quakes " + c + ": no input record given");
-  if (c != "summary" && o.inputs.size() > 1)
+  if (!many_inputs && o.inputs.size() > 1)
     throw InputError("quakes " + c + " takes one record (got " + std::to_string(o.inputs.size()) + ")");
   if (c == "catalog" && o.output.empty()) throw InputError("quakes catalog: --output (-o) is required");
   if (c == "export") {

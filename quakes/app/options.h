@@ -16,7 +16,7 @@
 namespace quakes {
 
 struct Options {
-  std::string command;              // increments | detect | regime | spectrum | stats | catalog | summary | export
+  std::string command;              // increments | detect | regime | spectrum | stats | catalog | summary | export | diagram
   std::vector<std::string> inputs;  // run records
   std::string output;               // -o; empty = stdout (catalog: required; export: a directory)
   std::string series_out, cdf_out;  // increments --series, --cdf

@@ -55,16 +55,16 @@ Run read_run(const std::string& path) {
   const formats::RecordHeader& h = reader.header();
   r.box_x = h.box_x;
   r.box_y = h.box_y;
+  for (const auto& p : h.parameters) r.parameters.push_back({p.section, p.key, p.value, p.unit});
   r.z0 = std::nan("");
-  for (const auto& p : h.parameters)
-    if (p.section == "derived" && p.key == "z0") {
-      char* end = nullptr;
-      const double v = std::strtod(p.value.c_str(), &end);
-      if (end != p.value.c_str() && std::isfinite(v) && v > 0) {
-        r.z0 = v;
-        r.z0_source = "parameters/derived/z0";
-      }
+  if (const std::string* text = find_parameter(r, "derived", "z0")) {
+    char* end = nullptr;
+    const double v = std::strtod(text->c_str(), &end);
+    if (end != text->c_str() && std::isfinite(v) && v > 0) {
+      r.z0 = v;
+      r.z0_source = "parameters/derived/z0";
     }
+  }
   if (!std::isfinite(r.z0)) {
     std::vector<double> z;
     take("top_wall_z", z);
@@ -73,6 +73,27 @@ Run read_run(const std::string& path) {
   }
   r.volume = r.box_x * r.box_y * r.z0;
   return r;
+}
+
+const std::string* find_parameter(const Run& r, const std::string& section, const std::string& key) {
+  for (const RunParameter& p : r.parameters)
+    if (p.section == section && p.key == key) return &p.value;
+  return nullptr;
+}
+
+const std::string& require_parameter(const Run& r, const std::string& section, const std::string& key) {
+  const std::string* v = find_parameter(r, section, key);
+  if (!v) throw DataError(r.path + ": the record has no parameter /parameters/" + section + "/" + key);
+  return *v;
+}
+
+double parameter_number(const Run& r, const std::string& section, const std::string& key) {
+  const std::string& text = require_parameter(r, section, key);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    throw DataError(r.path + ": /parameters/" + section + "/" + key + " is '" + text + "', not a finite number");
+  return v;
 }
 
 }  // namespace quakes

@@ -4,7 +4,8 @@
 // Only samples of the shear stage are kept (/observables/stage == 3, SPEC section 3 step 4):
 // the preparation stages have no strain clock. The box volume X0 Y0 Z0 (for energies in J)
 // uses Z0 from /parameters/derived/z0, or the mean top-wall height of the shear stage if the
-// record has no such parameter.
+// record has no such parameter. The record's /parameters/<section> attributes (the run's
+// options and derived numbers) are kept as stored text.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,11 @@
 namespace quakes {
 
 inline constexpr std::int32_t kShearStage = 3;
+
+// One attribute of /parameters/<section>, as the record stores it.
+struct RunParameter {
+  std::string section, key, value, unit;
+};
 
 struct Run {
   std::string path;
@@ -26,11 +32,20 @@ struct Run {
   double box_x = 0, box_y = 0, z0 = 0;       // m
   double volume = 0;                         // m^3
   std::string z0_source;                     // "parameters/derived/z0" or "mean top_wall_z"
+  std::vector<RunParameter> parameters;      // every /parameters/<section> attribute
 };
 
 // Throws formats::FormatError for file and schema problems (missing, truncated, wrong
 // schema, missing dataset) and quakes::DataError when the shear stage is missing or a series
 // holds NaN (the inertia number may be +inf where the normal stress is not positive).
 Run read_run(const std::string& path);
+
+// The stored text of /parameters/<section>/<key>, or nullptr when the record has none.
+const std::string* find_parameter(const Run& r, const std::string& section, const std::string& key);
+// The same, required: throws DataError naming the file and the missing key.
+const std::string& require_parameter(const Run& r, const std::string& section, const std::string& key);
+// A required parameter that must be a finite number: throws DataError naming the file, the
+// key and the text otherwise.
+double parameter_number(const Run& r, const std::string& section, const std::string& key);
 
 }  // namespace quakes

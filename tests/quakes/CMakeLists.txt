@@ -1,15 +1,16 @@
 # quakes: analyses on synthetic series (no record needed), the catalog file, the CLI end to
-# end on synthetic records, and a real record of the tiny scene made by a CTest fixture.
+# end on synthetic records and on the committed demo record (diagram), and a real record of
+# the tiny scene made by a CTest fixture.
 set(QUAKES_SCHEMA_MD "${CMAKE_SOURCE_DIR}/formats/SCHEMA.md")
 set(TINY_FOR_QUAKES "${CMAKE_CURRENT_BINARY_DIR}/tiny_for_quakes.h5")
 
 add_executable(test_quakes
   test_increments.cpp test_detect.cpp test_regime.cpp test_spectrum.cpp test_stats.cpp
-  test_catalog.cpp test_cli.cpp test_export.cpp test_steady.cpp)
+  test_catalog.cpp test_cli.cpp test_export.cpp test_steady.cpp test_diagram.cpp)
 target_include_directories(test_quakes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_quakes PRIVATE quakes_core GTest::gtest_main)
 target_compile_definitions(test_quakes PRIVATE FORMATS_SCHEMA_MD="${QUAKES_SCHEMA_MD}"
-  QUAKES_BIN="$<TARGET_FILE:quakes>")
+  QUAKES_BIN="$<TARGET_FILE:quakes>" DEMO_RECORD="${CMAKE_SOURCE_DIR}/data-samples/demo/demo_series.h5")
 add_dependencies(test_quakes quakes)
 gtest_discover_tests(test_quakes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

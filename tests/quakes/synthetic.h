@@ -101,13 +101,15 @@ inline Series pure_noise(std::uint64_t seed, const NoiseSpec& p) {
 
 // A record whose shear stage holds the series: a few preparation rows (stage 0) first, then
 // one shear row per sample; a snapshot every snapshot_every shear samples. The other
-// observables are plausible constants (mean_mu 0.9, inertia number 1e-4).
+// observables are plausible constants (mean_mu 0.9, inertia number 1e-4). extra: parameters
+// stored besides derived/z0 and synthetic/kind.
 inline void write_record(const std::string& path, const Series& s, std::size_t snapshot_every = 50,
-                         double mean_mu = 0.9) {
+                         double mean_mu = 0.9, const std::vector<formats::Parameter>& extra = {}) {
   formats::RecordHeader h;
   h.creator_version = "synthetic";
   h.config_text = "[synthetic]\n";
   h.parameters = {{"derived", "z0", "0.1", "m"}, {"synthetic", "kind", "sawtooth", ""}};
+  h.parameters.insert(h.parameters.end(), extra.begin(), extra.end());
   for (std::int64_t k = 0; k < 3; ++k) {
     h.id.push_back(k);
     h.type.push_back(k == 0 ? 1 : static_cast<std::int32_t>(k + 2));

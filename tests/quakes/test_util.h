@@ -207,9 +207,13 @@ class JsonParser {
 
 inline Json parse_json(const std::string& s) { return JsonParser(s).parse(); }
 
-// The quakes binary and the tiny scene's record, where the test target defines them.
+// The quakes binary, the tiny scene's record and the committed demo record
+// (data-samples/demo/demo_series.h5), where the test target defines them.
 #ifdef QUAKES_BIN
 inline const std::string kQuakes = QUAKES_BIN;
+#endif
+#ifdef DEMO_RECORD
+inline const std::string kDemoRecord = DEMO_RECORD;
 #endif
 #ifdef TINY_RECORD
 inline const std::string kRecord = TINY_RECORD;

@@ -4,8 +4,8 @@
     plot_diagram.py diagram.csv diagram.png
 
 One row of panels: mean n_C, mean rho_EE and C(drho_EE, dn_C) against the friction parameter
-(Sl for sh, log axis; mu0 for ch), one line per phi, error bars the standard error over seeds,
-each point's marker the majority regime. Needs Debian's python3-matplotlib.
+(Sl for sh, log axis; mu0 for ch), one line per phi and wall speed, error bars the standard
+error over seeds (none for one seed), each point's marker the majority regime. Needs Debian's python3-matplotlib.
 """
 import csv
 import math
@@ -48,19 +48,20 @@ def main():
     rows = read(sys.argv[1])
     if not rows:
         sys.exit(f"{sys.argv[1]}: no grid points")
-    control = rows[0]["control"]
+    control = rows[0]["control_name"]
     panels = [("mean_nC", "se_nC", "mean n_C"), ("mean_rhoEE", "se_rhoEE", "mean rho_EE (Pa)"),
-              ("mean_C", "se_C", "C(drho_EE, dn_C)")]
+              ("corr_drho_dn", "se_corr_drho_dn", "C(drho_EE, dn_C)")]
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6))
-    phis = sorted({r["phi"] for r in rows}, key=float)
+    # one line per (phi, wall speed): a path at another U is another line
+    lines = sorted({(r["phi"], r["wall_speed"]) for r in rows}, key=lambda k: (-float(k[0]), float(k[1])))
     seen = set()
-    for phi in phis:
-        sub = sorted((r for r in rows if r["phi"] == phi), key=lambda r: num(r["control_value"]))
-        xs = [num(r["control_value"]) for r in sub]
+    for phi, u in lines:
+        sub = sorted((r for r in rows if (r["phi"], r["wall_speed"]) == (phi, u)), key=lambda r: num(r["control"]))
+        xs = [num(r["control"]) for r in sub]
         for ax, (m, se, label) in zip(axes, panels):
             ys = [num(r[m]) for r in sub]
             es = [0 if math.isnan(num(r[se])) else num(r[se]) for r in sub]
-            line = ax.errorbar(xs, ys, yerr=es, lw=1, capsize=2, label=f"phi = {float(phi):.3f}")
+            line = ax.errorbar(xs, ys, yerr=es, lw=1, capsize=2, label=f"phi = {float(phi):.3f}, U = {float(u):g} m/s")
             for x, y, r in zip(xs, ys, sub):
                 mk, name = MARKERS.get(r["regime"], ("x", r["regime"]))
                 ax.plot([x], [y], mk, color=line[0].get_color(), ms=6,

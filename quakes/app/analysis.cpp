@@ -1,0 +1,69 @@
+#include "quakes/app/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "quakes/io/sha256.h"
+
+namespace quakes {
+
+Analysis analyse(const std::string& path, const Options& o, bool with_events) {
+  Analysis a;
+  a.run = read_run(path);
+  a.id.sha256 = sha256_file(path, &a.id.bytes);
+  const Run& r = a.run;
+  a.inc = compute_increments(r.strain, r.n_C, r.rho_EE, o.inc);
+  if (with_events) {
+    a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
+    a.rel = detect_releases(r.strain, r.n_C, r.rho_EE, o.inc, o.det, a.det, o.reg.release_type_sigma);
+  }
+  a.mean_mu = mean(r.mean_mu);
+  a.steady = steady_state(r.strain, r.n_C, r.rho_EE, r.shear_stress, o.steady);
+  a.qs = quasi_static(r.inertia_number, o.steady);
+  for (double v : r.inertia_number) {
+    if (std::isfinite(v)) a.max_inertia = std::max(a.max_inertia, v);
+    else ++a.n_inertia_inf;
+  }
+  return a;
+}
+
+double frac_below(const std::vector<double>& x, double level) {
+  if (x.empty()) return 0.0;
+  std::size_t n = 0;
+  for (double v : x) n += v < level;
+  return static_cast<double>(n) / static_cast<double>(x.size());
+}
+
+RegimeResult regime_of(const Analysis& a, const Options& o) {
+  RegimeInput in;
+  in.frac_below = a.inc.frac_below;
+  in.cdf_ci_low = a.inc.ci_low;
+  in.cdf_ci_high = a.inc.ci_high;
+  in.n_type1 = a.det.n_type1;
+  in.n_type2 = a.det.n_type2;
+  in.n_release1 = a.rel.n_type1_without_event;
+  in.n_release2 = a.rel.n_type2_without_event;
+  in.mean_mu = a.mean_mu;
+  in.strain_span = a.run.strain.back() - a.run.strain.front();
+  return classify_regime(in, o.reg);
+}
+
+void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+std::string csv_parameter_lines(const std::vector<ParamEntry>& ps) {
+  std::string s;
+  for (const auto& p : ps)
+    s += "# [" + p.section + "] " + p.key + " = " + p.value + (p.unit.empty() ? "" : " (" + p.unit + ")") + "\n";
+  return s;
+}
+
+void emit(const Options& o, const std::string& text, OutputSet* extra) {
+  OutputSet local;
+  OutputSet& out = extra ? *extra : local;
+  if (!o.output.empty()) out.add_text(o.output, text);
+  out.commit();
+  if (o.output.empty()) std::fwrite(text.data(), 1, text.size(), stdout);
+}
+
+}  // namespace quakes
