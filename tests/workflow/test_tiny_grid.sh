@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The tiny grid through the Snakemake workflow, as a user runs it (README "Sweeps"):
-#  1. a first run is killed (SIGKILL to Snakemake and its jobs) as soon as a shear run has
-#     written its first periodic checkpoint;
+#  1. a first run is killed (SIGKILL to Snakemake and its jobs) as soon as one shear run has
+#     finished while another has written a periodic checkpoint and not finished;
 #  2. the same command then finishes, with only the missing work redone: the preparations and
 #     the runs that had finished are not run again, and the killed run continues from its
 #     checkpoint (its log says so) instead of starting over;
@@ -21,8 +21,12 @@ cmd=(snakemake --snakefile "$src/workflow/Snakefile" --configfile "$src/workflow
 
 setsid "${cmd[@]}" >"$work/first.log" 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do
-  compgen -G "$out/runs/*/run.ckpt.h5" >/dev/null && break
+mid_run() {  # a run with a checkpoint and without run.done
+  for d in "$out"/runs/*/; do [ -f "$d/run.ckpt.h5" ] && [ ! -f "$d/run.done" ] && return 0; done
+  return 1
+}
+for _ in $(seq 1 2400); do
+  compgen -G "$out/runs/*/run.done" >/dev/null && mid_run && break
   kill -0 "$pid" 2>/dev/null || break
   sleep 0.05
 done
@@ -39,6 +43,7 @@ before_done="$(stamp "$out"/runs/*/run.done)"
 killed=()
 for d in "$out"/runs/*/; do [ -f "$d/run.ckpt.h5" ] && [ ! -f "$d/run.done" ] && killed+=("$d"); done
 [ ${#killed[@]} -ge 1 ] || { echo "FAIL: no run was killed in the middle"; exit 1; }
+[ -n "$before_done" ] || { echo "FAIL: no run had finished at the kill"; exit 1; }
 
 snakemake --snakefile "$src/workflow/Snakefile" --unlock --configfile "$src/workflow/tiny.yaml" \
   --config outdir="$out" bin="$bin" --directory "$work" >/dev/null 2>&1 || true
