@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -67,6 +68,26 @@ void add_param(po::options_description& d, const Params& params, T& field, const
   d.add_options()((e.section + "." + key).c_str(), with_default(field), e.description.c_str());
 }
 
+}  // namespace
+
+namespace {
+// An output that is one of the input records would replace it: refused before anything runs.
+void refuse_outputs_over_inputs(const Options& o) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, std::string>> outs = {
+      {"--output (-o)", o.output}, {"--series", o.series_out}, {"--cdf", o.cdf_out}, {"--csv", o.csv_out}};
+  if (o.command == "catalog" && o.csv_out.empty() && !o.output.empty())
+    outs.push_back({"--csv (by default --output with .csv)", fs::path(o.output).replace_extension(".csv").string()});
+  for (const auto& [name, out] : outs) {
+    if (out.empty()) continue;
+    for (const std::string& in : o.inputs) {
+      std::error_code ea, eb;
+      if (fs::weakly_canonical(out, ea) == fs::weakly_canonical(in, eb))
+        throw InputError("quakes " + o.command + ": " + name + " '" + out + "' is the input record '" + in +
+                         "'; writing there would replace the record: choose another path");
+    }
+  }
+}
 }  // namespace
 
 Options parse_command_line(int argc, char** argv) {
@@ -185,6 +206,7 @@ Options parse_command_line(int argc, char** argv) {
   if (!many_inputs && o.inputs.size() > 1)
     throw InputError("quakes " + c + " takes one record (got " + std::to_string(o.inputs.size()) + ")");
   if (c == "catalog" && o.output.empty()) throw InputError("quakes catalog: --output (-o) is required");
+  refuse_outputs_over_inputs(o);
   if (c == "export") {
     const bool one = vm.count("event") > 0;
     if (one == o.all_events) throw InputError("quakes export: give exactly one of --event K and --all");

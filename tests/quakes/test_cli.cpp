@@ -265,6 +265,18 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
   check("catalog " + good, 2, "--output (-o) is required");
   check("stats --stats.sweep=3,x " + good, 2, "stats.sweep must be a comma-separated list");
   check("spectrum --spectrum.window=hamming " + good, 2, "spectrum.window must be hann or boxcar");
+  // an output that is the input record (issue 11, item 1): refused, the record unchanged
+  {
+    const std::string before = testutil::read_file(good);
+    check("catalog " + good + " -o " + good, 2, "--output (-o) '" + good + "' is the input record");
+    check("catalog " + good + " -o " + dir.file("out.h5") + " --csv " + good, 2, "--csv '" + good + "' is the input record");
+    check("catalog " + dir.file("good.h5") + " -o " + dir.file("sub/../good.csv") + " --csv " + dir.file("sub/../good.h5"),
+          2, "is the input record");  // the same file spelled otherwise
+    check("summary --json " + good + " -o " + good, 2, "is the input record");
+    check("increments " + good + " --cdf " + good, 2, "--cdf '" + good + "' is the input record");
+    check("diagram " + good + " -o " + good, 2, "is the input record");
+    EXPECT_EQ(testutil::read_file(good), before);
+  }
 
   // Files (3).
   check("summary --json -o " + out + " " + dir.file("missing.h5"), 3, "missing.h5");
