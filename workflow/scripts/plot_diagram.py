@@ -9,6 +9,7 @@ error over seeds (none for one seed), each point's marker the majority regime. N
 """
 import csv
 import math
+import os
 import sys
 
 import matplotlib
@@ -70,13 +71,14 @@ def main():
                     seen.add(name)
             ax.set_xlabel("Sl" if control == "Sl" else control)
             ax.set_ylabel(label)
-            if control == "Sl" and all(x > 0 for x in xs):
+            if all(x > 0 for x in xs) and max(xs) >= 20 * min(xs):  # Sl, or mu0 over decades
                 ax.set_xscale("log")
             if m == "mean_rhoEE" and all(y > 0 for y in ys if not math.isnan(y)):
                 ax.set_yscale("log")
     axes[-1].axhline(0, color="0.6", lw=0.5)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{sys.argv[1]}: {len(rows)} grid points; markers: majority regime over seeds", fontsize=8)
+    fig.suptitle(f"{os.path.basename(sys.argv[1])}: {len(rows)} grid points; markers: majority regime over seeds",
+                 fontsize=8)
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=120)
 
