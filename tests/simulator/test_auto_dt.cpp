@@ -11,6 +11,7 @@
 #include "formats/record.h"
 #include "simulator/app/run.h"
 #include "simulator/integrate/step_control.h"
+#include "tests/simulator/run_helpers.h"
 #include "tests/simulator/same_state.h"
 
 using namespace sim;
@@ -18,19 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kTiny = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
+const std::string& kTiny = testrun::kTinyScene;
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("shearsim_autodt_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path scratch(const std::string& name) { return testrun::scratch_in("shearsim_autodt_", name); }
 
-Cli cli_of(std::vector<std::string> args) {
-  std::vector<const char*> argv;
-  for (auto& a : args) argv.push_back(a.c_str());
-  return parse_command_line(static_cast<int>(argv.size()), argv.data());
-}
+sim::Cli cli_of(const std::vector<std::string>& args) { return testrun::command_line(args); }
 
 // The tiny scene under dt = auto, sampled every strain 5e-4 (100 samples in strain 0.05).
 Cli auto_cli(const std::string& name, std::vector<std::string> extra = {}) {

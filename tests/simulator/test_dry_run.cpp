@@ -23,6 +23,8 @@
 #include "simulator/protocol/protocol.h"
 #include "simulator/record/recorder.h"
 
+#include "tests/simulator/run_helpers.h"
+
 using namespace sim;
 namespace fs = std::filesystem;
 
@@ -107,16 +109,10 @@ double num(const std::map<std::string, std::string>& m, const std::string& key) 
 
 Cli cli_of(std::vector<std::string> args) {
   args.insert(args.begin(), "shearsim");
-  std::vector<const char*> argv;
-  for (auto& a : args) argv.push_back(a.c_str());
-  return parse_command_line(static_cast<int>(argv.size()), argv.data());
+  return testrun::command_line(args);
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("shearsim_dry_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path scratch(const std::string& name) { return testrun::scratch_in("shearsim_dry_test_", name); }
 
 Cli tiny_cli(const std::string& name, std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"--config", kTiny, "--output.file=" + scratch(name + ".h5").string(),

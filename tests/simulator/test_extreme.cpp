@@ -12,6 +12,8 @@
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 
+#include "tests/simulator/run_helpers.h"
+
 using namespace sim;
 namespace fs = std::filesystem;
 
@@ -25,11 +27,7 @@ struct Case {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("shearsim_extreme_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path scratch(const std::string& name) { return testrun::scratch_in("shearsim_extreme_", name); }
 
 Cli cli_for(const Case& c) {
   std::vector<std::string> args = {"shearsim", "--config", std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini",

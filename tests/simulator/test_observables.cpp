@@ -32,6 +32,8 @@
 #include "simulator/record/recorder.h"
 #include "simulator/start_file.h"
 
+#include "tests/simulator/run_helpers.h"
+
 using namespace sim;
 namespace fs = std::filesystem;
 
@@ -40,11 +42,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRel = 1e-12;  // relative tolerance of every floating-point comparison
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("shearsim_observables_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path scratch(const std::string& name) { return testrun::scratch_in("shearsim_observables_", name); }
 
 // Removes a scratch file, and the scratch folder once it is empty.
 void remove_scratch(const std::string& path) {

@@ -14,6 +14,7 @@
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 #include "simulator/start_file.h"
+#include "tests/simulator/run_helpers.h"
 #include "tests/simulator/same_state.h"
 
 using namespace sim;
@@ -21,29 +22,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kTiny = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
+const std::string& kTiny = testrun::kTinyScene;
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("shearsim_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path scratch(const std::string& name) { return testrun::scratch_in("shearsim_test_", name); }
 
 Cli tiny_cli(const std::string& name, std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"shearsim", "--config", kTiny, "--output.file=" + scratch(name + ".h5").string(),
                                    "--output.checkpoint=" + scratch(name + ".ckpt.h5").string()};
   for (auto& e : extra) args.push_back("--" + e);
-  std::vector<const char*> argv;
-  for (auto& a : args) argv.push_back(a.c_str());
-  return parse_command_line(static_cast<int>(argv.size()), argv.data());
+  return testrun::command_line(args);
 }
 
-Cli resume_cli(const std::string& ckpt) {
-  std::vector<std::string> args = {"shearsim", "--resume", ckpt};
-  std::vector<const char*> argv;
-  for (auto& a : args) argv.push_back(a.c_str());
-  return parse_command_line(static_cast<int>(argv.size()), argv.data());
-}
+Cli resume_cli(const std::string& ckpt) { return testrun::command_line({"shearsim", "--resume", ckpt}); }
 
 formats::CheckpointData final_state(const std::string& name) {
   return formats::read_checkpoint(scratch(name + ".ckpt.h5").string());
@@ -236,10 +226,8 @@ TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
     std::vector<std::string> args = {"shearsim", "--config", kTiny, "--output.file=" + output,
                                      "--output.checkpoint=" + checkpoint};
     if (!start.empty()) args.insert(args.end(), {"--start.file=" + start, "--start.format=checkpoint"});
-    std::vector<const char*> argv;
-    for (auto& a : args) argv.push_back(a.c_str());
     try {
-      parse_command_line(static_cast<int>(argv.size()), argv.data());
+      testrun::command_line(args);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -346,10 +334,8 @@ TEST(Resume, RefusesChangedPhysicsAndAConfigAcceptsTheSafeKeys) {
   auto refusal = [&](std::vector<std::string> extra) -> std::string {
     std::vector<std::string> args = {"shearsim", "--resume", ck};
     for (auto& e : extra) args.push_back(e);
-    std::vector<const char*> argv;
-    for (auto& a : args) argv.push_back(a.c_str());
     try {
-      run_simulation(parse_command_line(static_cast<int>(argv.size()), argv.data()));
+      run_simulation(testrun::command_line(args));
     } catch (const std::invalid_argument& e) {
       return e.what();
     }
@@ -388,7 +374,9 @@ TEST(TinyScene, StartsFromAPreparedCheckpointWithAnotherContactLaw) {
     EXPECT_LT(sc.position[3 * k], ck.box_x);
     const double dx = ck.position[3 * k] - sc.position[3 * k];
     EXPECT_NEAR(dx / ck.box_x, std::round(dx / ck.box_x), 1e-12);  // the same place up to a period
-    if (static_cast<std::int64_t>(k) < ck.n_mobile) EXPECT_EQ(sc.velocity[3 * k], ck.velocity[3 * k]);
+    if (static_cast<std::int64_t>(k) < ck.n_mobile) {
+      EXPECT_EQ(sc.velocity[3 * k], ck.velocity[3 * k]);
+    }
   }
   const auto s = run_simulation(tiny_cli("from_ckpt", {"start.file=" + scratch("prep.ckpt.h5").string(),
                                                        "start.format=checkpoint", "contact.model=sh",
