@@ -145,13 +145,7 @@ TEST(AutoDt, ResumedInTheMiddleOfASampleIntervalIsBitIdentical) {
   run_simulation(cli_of({"shearsim", "--resume", scratch("cut.ckpt.h5").string()}));
   expect_same_state(formats::read_checkpoint(scratch("straight.ckpt.h5").string()),
                     formats::read_checkpoint(scratch("cut.ckpt.h5").string()));
-  formats::RecordReader ra(scratch("straight.h5").string()), rb(scratch("cut.h5").string());
-  ASSERT_EQ(ra.n_samples(), rb.n_samples());
-  for (const auto& spec : formats::kObservables) {
-    const auto sa = ra.observable(spec.name), sb = rb.observable(spec.name);
-    EXPECT_EQ(sa.step, sb.step) << spec.name;
-    EXPECT_EQ(sa.value, sb.value) << spec.name;
-  }
+  expect_same_series(scratch("straight.h5").string(), scratch("cut.h5").string());
 }
 
 TEST(AutoDt, FixedDtRecordsItsDtInEverySample) {

@@ -108,13 +108,8 @@ TEST(TinyScene, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(formats::read_checkpoint(scratch("cut.ckpt.h5").string()).step, h2.stop_at_step);
   run_simulation(resume_cli(scratch("cut.ckpt.h5").string()));
   expect_same_state(final_state("straight"), final_state("cut"));
+  expect_same_series(scratch("straight.h5").string(), scratch("cut.h5").string());
   formats::RecordReader ra(scratch("straight.h5").string()), rb(scratch("cut.h5").string());
-  ASSERT_EQ(ra.n_samples(), rb.n_samples());
-  for (const auto& spec : formats::kObservables) {
-    const auto sa = ra.observable(spec.name), sb = rb.observable(spec.name);
-    EXPECT_EQ(sa.step, sb.step) << spec.name;
-    EXPECT_EQ(sa.value, sb.value) << spec.name;
-  }
   ASSERT_EQ(ra.n_snapshots(), rb.n_snapshots());
   const auto x = ra.snapshot(ra.n_snapshots() - 1), y = rb.snapshot(rb.n_snapshots() - 1);
   EXPECT_EQ(x.position, y.position);
