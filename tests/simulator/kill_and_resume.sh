@@ -28,6 +28,28 @@ echo "killed at checkpoint step ${step:-none}"
 [ -n "${step:-}" ] || { echo "no checkpoint inside the shear stage before the kill"; exit 1; }
 # the record of the killed run reads back up to its last flush
 "$bin/quakes" summary --json "$work/killed.h5" > /dev/null
+# and as README "Reading a record" says: h5py opens it with swmr=True, refuses it plainly, and
+# opens plainly a copy cleared with h5clear -s (checked where h5py is installed)
+if /usr/bin/python3 -c "import h5py" 2>/dev/null; then
+  cp "$work/killed.h5" "$work/copy.h5"
+  h5clear -s "$work/copy.h5"
+  /usr/bin/python3 - "$work/killed.h5" "$work/copy.h5" <<'PY'
+import sys
+import h5py
+killed, copy = sys.argv[1], sys.argv[2]
+with h5py.File(killed, "r", swmr=True) as f:
+    n = int(f["flushed_counts"][0])
+    assert n > 0 and f["observables/n_C/value"].shape[0] >= n, "swmr read"
+try:
+    h5py.File(killed, "r").close()
+    sys.exit("README says plain h5py.File(killed, 'r') refuses a killed record, but it opened")
+except OSError as e:
+    assert "already open for write" in str(e), e
+with h5py.File(copy, "r") as f:
+    assert int(f["flushed_counts"][0]) == n, "the cleared copy"
+print(f"killed record: swmr read {n} samples; plain read refused; cleared copy read plainly")
+PY
+fi
 "$bin/shearsim" --resume "$work/killed.ckpt.h5" --output.progress_seconds=0
 for d in /particles/position /particles/velocity /particles/spin /history/xi /accumulators; do
   h5diff -d 0 "$work/straight.ckpt.h5" "$work/killed.ckpt.h5" "$d" "$d" > /dev/null ||
