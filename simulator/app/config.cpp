@@ -191,6 +191,11 @@ Cli parse_command_line(int argc, const char* const* argv) {
   } catch (const std::exception& e) {
     rethrow_po(e);
   }
+  bool output_file_given = false;  // on the command line (an INI's file = ... is overridden by --output)
+  for (int a = 1; a < argc; ++a) output_file_given |= std::string(argv[a]).rfind("--output.file", 0) == 0;
+  if (vm.count("output") && output_file_given)
+    throw std::invalid_argument("--output and --output.file name the same thing; give one of them (got '" +
+                                vm["output"].as<std::string>() + "' and '" + cli.config.output + "')");
   if (vm.count("output")) cli.config.output = vm["output"].as<std::string>();
   cli.dry_run = vm.count("dry-run") > 0;
   if (cli.dry_run && !cli.resume.empty()) throw std::invalid_argument("--dry-run takes a new run (--config), not --resume");
@@ -264,8 +269,9 @@ double wall_volume_inside(const Config& c) {
 void validate(Config& c) {
   require(c.d > 0, "scene.d", "> 0 m", c.d);
   require(c.mass > 0, "scene.mass", "> 0 kg", c.mass);
-  if (c.n_small < 0) bad("scene.n_small", ">= 0", std::to_string(c.n_small));
-  if (c.n_large < 0) bad("scene.n_large", ">= 0", std::to_string(c.n_large));
+  constexpr std::int64_t kMaxSpheres = 100000000;  // far beyond any scene this code can run
+  if (c.n_small < 0 || c.n_small > kMaxSpheres) bad("scene.n_small", "in [0, 100000000]", std::to_string(c.n_small));
+  if (c.n_large < 0 || c.n_large > kMaxSpheres) bad("scene.n_large", "in [0, 100000000]", std::to_string(c.n_large));
   if (c.start_file.empty() && c.n_small + c.n_large < 1)
     bad("scene.n_small + scene.n_large", ">= 1", std::to_string(c.n_small + c.n_large));
   require(c.box_x > 0 && multiple_of(c.box_x, c.d), "scene.box_x", "a positive multiple of scene.d (square wall lattice)", c.box_x);
@@ -357,6 +363,15 @@ void validate(Config& c) {
     c.phi_mobile = v_mobile / (area * c.z0);
     c.phi_paper = (v_mobile + v_wall) / (area * c.z0);
     c.shear_rate = c.wall_speed / c.z0;
+    // A stage longer than 2^62 steps cannot be counted (and would never end): refuse it.
+    const double shear_steps = c.strain_target * c.z0 / (c.wall_speed * c.dt);
+    if (!c.dt_auto && !(shear_steps < 4.6e18))
+      bad("integration.dt", "large enough for the shear stage to have fewer than 4.6e18 steps",
+          num(c.dt) + " s, which gives " + num(shear_steps) + " steps");
+    const double relax_steps = c.relax_time / c.dt_prepare;
+    if (!(relax_steps < 4.6e18))
+      bad("integration.dt_prepare", "large enough for protocol.relax_time to be fewer than 4.6e18 steps",
+          num(c.dt_prepare) + " s, which gives " + num(relax_steps) + " steps");
   }
   if ((c.contact.model == "sh" || c.compress_model == "sh") && c.start_file.empty()) {
     if (c.slipperiness > 0)

@@ -22,9 +22,16 @@ const char* stage_name(std::int32_t stage) {
 
 namespace {
 
+// A step count as an integer; refuses counts that do not fit (a dt of 1e-300 s, say).
+std::int64_t step_count(double n, const char* what) {
+  if (!(n >= 0 && n < 4.6e18))
+    throw std::invalid_argument(std::string(what) + " would take " + num(n) + " steps, more than 4.6e18: choose a larger time step");
+  return static_cast<std::int64_t>(n);
+}
+
 std::int64_t steps_for_strain(double strain, double u, double dt, double z) {
   // Strain per step is u dt / z; the count is fixed by the configuration alone.
-  return static_cast<std::int64_t>(std::ceil(strain * z / (u * dt) - 1e-9));
+  return step_count(std::ceil(strain * z / (u * dt) - 1e-9), "a shearing stage");
 }
 
 std::string duration(double s) {
@@ -44,7 +51,7 @@ std::vector<Segment> plan_segments(const Config& c, bool generated) {
                  c.compress_model == "same" ? std::string() : c.compress_model});
     if (c.relax_time > 0)
       s.push_back({"relax", kStageRelax, c.dt_prepare, 0, 0, Segment::End::kSteps, 0,
-                   static_cast<std::int64_t>(std::ceil(c.relax_time / c.dt_prepare - 1e-9)), {}});
+                   step_count(std::ceil(c.relax_time / c.dt_prepare - 1e-9), "protocol.relax_time"), {}});
   }
   const double z_open = c.z0 * (1 + c.decorrelate_dilation);
   for (std::int64_t k = 0; k < c.decorrelate_cycles; ++k) {
@@ -56,7 +63,7 @@ std::vector<Segment> plan_segments(const Config& c, bool generated) {
   }
   if (c.dt_auto) {
     Segment g{"shear", kStageShear, c.dt, 0, c.wall_speed, Segment::End::kIntervals, 0, 0, {}};
-    g.n_intervals = static_cast<std::int64_t>(std::ceil(c.strain_target / c.sample_strain - 1e-9));
+    g.n_intervals = step_count(std::ceil(c.strain_target / c.sample_strain - 1e-9), "output.sample_strain (intervals)");
     g.interval = c.sample_strain * c.z0 / c.wall_speed;
     g.dt_safety = c.dt_safety;
     g.dt_cap = c.dt_max;

@@ -237,6 +237,16 @@ TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
   EXPECT_NE(paths_message(ck, scratch("other.ckpt.h5").string(), ck).find("output.file must be another file than start.file"),
             std::string::npos);
   EXPECT_EQ(paths_message(rec, ck, ""), "");
+  // in-range values that would overflow a count (issue 11, item 5), and --output beside
+  // --output.file (item 6): refused naming the option
+  EXPECT_NE(message({"integration.dt=1e-300"}).find("integration.dt must be large enough for the shear stage"),
+            std::string::npos);
+  EXPECT_NE(message({"integration.dt_prepare=1e-300"}).find("integration.dt_prepare must be large enough"),
+            std::string::npos);
+  EXPECT_NE(message({"scene.n_small=9223372036854775807"}).find("scene.n_small must be in [0, 100000000]"),
+            std::string::npos);
+  EXPECT_NE(message({"output=" + scratch("other.h5").string()}).find("--output and --output.file name the same thing"),
+            std::string::npos);
   // an unreadable start file
   Cli from_file = tiny_cli("nofile", {"start.file=/nonexistent/packing.data"});
   EXPECT_ANY_THROW(run_simulation(from_file));
