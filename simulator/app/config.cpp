@@ -19,7 +19,7 @@ namespace sim {
 
 namespace {
 
-using Target = std::variant<double*, std::int64_t*, std::int32_t*, std::uint64_t*, std::string*, bool*>;
+using Target = std::variant<double*, std::int64_t*, std::int32_t*, std::string*, bool*>;
 
 struct OptionSpec {
   const char* name;   // section.key
@@ -52,7 +52,7 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"contact.slipperiness", &c.slipperiness, "1", ">= 0 (0: use v_c)", "Sl = (d gdot / Vc)^alpha; sets Vc"},
       {"contact.alpha", &k.alpha, "1", "> 0", "Stribeck exponent"},
       {"contact.limit_damping", &k.limit_damping, "", "true | false", "clamp attractive normal forces to 0"},
-      {"protocol.seed", &c.seed, "1", "any", "seed of the random placement"},
+      {"protocol.seed", &c.seed, "1", ">= 0", "seed of the random placement"},
       {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]",
        "mobile-sphere packing fraction of the oversized placement box"},
       {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
@@ -285,6 +285,7 @@ void validate(Config& c) {
   if (c.contact.model != "frictionless") require(c.contact.mu0 > 0, "contact.mu0", "> 0", c.contact.mu0);
   require(c.contact.alpha > 0, "contact.alpha", "> 0", c.contact.alpha);
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
+  if (c.seed < 0) bad("protocol.seed", ">= 0", std::to_string(c.seed));
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
   if (c.compress_model.empty()) c.compress_model = "same";  // as written by earlier versions

@@ -29,7 +29,7 @@ struct Config {
   ContactParams contact;
   double slipperiness = 0;     // Sl; if > 0, v_c = d gdot / Sl^(1/alpha)
   // [protocol]
-  std::uint64_t seed = 1;
+  std::int64_t seed = 1;         // >= 0 (an unsigned option would take -1 as 2^64 - 1)
   double phi_init = 0.3;        // packing fraction of the oversized box of the random placement
   double compress_speed = 0.01; // m/s, top-wall speed while compressing or dilating
   std::string compress_model = "same";  // contact law while compressing (same = contact.model)

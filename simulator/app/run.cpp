@@ -100,7 +100,7 @@ void check_resume_overrides(const std::string& config_text, const std::vector<st
 std::string dry_run_text(const Cli& cli) {
   Config c = cli.config;
   const bool generated = c.start_file.empty();
-  Rng rng(c.seed);
+  Rng rng(static_cast<std::uint64_t>(c.seed));
   Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
   // The margin is proportional to dt: probe at a dt far inside the limit, then scale.
   const double probe = 1e-12;
@@ -193,7 +193,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     c = cli.config;
     ini = cli.resolved_ini;
     generated = c.start_file.empty();
-    rng = Rng(c.seed);
+    rng = Rng(static_cast<std::uint64_t>(c.seed));
     Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
     engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
                          c.contact);

@@ -243,6 +243,7 @@ TEST(Config, BadInputIsRefusedWithOptionValueAndRange) {
             std::string::npos);
   EXPECT_NE(message({"integration.dt_prepare=1e-300"}).find("integration.dt_prepare must be large enough"),
             std::string::npos);
+  EXPECT_EQ(message({"protocol.seed=-1"}), "protocol.seed must be >= 0 (got -1)");
   EXPECT_NE(message({"scene.n_small=9223372036854775807"}).find("scene.n_small must be in [0, 100000000]"),
             std::string::npos);
   EXPECT_NE(message({"output=" + scratch("other.h5").string()}).find("--output and --output.file name the same thing"),
