@@ -25,8 +25,15 @@ mid_run() {  # a run with a checkpoint and without run.done
   for d in "$out"/runs/*/; do [ -f "$d/run.ckpt.h5" ] && [ ! -f "$d/run.done" ] && return 0; done
   return 1
 }
+settled_done() {  # a run.done at least 2 s old: Snakemake has recorded that job as finished
+  local now; now=$(date +%s)
+  for f in "$out"/runs/*/run.done; do
+    [ -f "$f" ] && [ $((now - $(stat -c %Y "$f"))) -ge 2 ] && return 0
+  done
+  return 1
+}
 for _ in $(seq 1 2400); do
-  compgen -G "$out/runs/*/run.done" >/dev/null && mid_run && break
+  settled_done && mid_run && break
   kill -0 "$pid" 2>/dev/null || break
   sleep 0.05
 done
@@ -47,7 +54,9 @@ for d in "$out"/runs/*/; do [ -f "$d/run.ckpt.h5" ] && [ ! -f "$d/run.done" ] &&
 
 snakemake --snakefile "$src/workflow/Snakefile" --unlock --configfile "$src/workflow/tiny.yaml" \
   --config outdir="$out" bin="$bin" --directory "$work" >/dev/null 2>&1 || true
-"${cmd[@]}" >"$work/second.log" 2>&1 || { echo "FAIL: the rerun failed"; tail -40 "$work/second.log"; exit 1; }
+# --rerun-incomplete as the README says: a job killed between its last command and Snakemake's
+# record of it leaves its output marked incomplete (this run's own timing avoids that case)
+"${cmd[@]}" --rerun-incomplete >"$work/second.log" 2>&1 || { echo "FAIL: the rerun failed"; tail -40 "$work/second.log"; exit 1; }
 [ -s "$out/diagram.csv" ] && [ -s "$out/diagram.png" ] || { echo "FAIL: no diagram after the rerun"; exit 1; }
 [ "$(stamp "$out"/prepare/*/prepared.ckpt.h5 | grep -c .)" -eq 2 ] || { echo "FAIL: preparations missing"; exit 1; }
 # the preparations and the finished runs were not redone
