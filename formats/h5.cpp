@@ -12,6 +12,19 @@
 
 namespace formats::h5 {
 
+namespace {
+// HDF5 registers an atexit() routine that closes every file still open. A file whose close
+// has already failed (a full disk) stays in its table half closed, and closing it again at
+// exit crashed the program (SIGSEGV in H5F__close_cb) after it had printed its message and
+// chosen its exit code. Every file here is closed by its Handle before main returns (the
+// command-line tools catch every exception in main), so nothing is left for that routine.
+// H5dont_atexit must come before any other HDF5 call, hence a static initialiser.
+const bool g_no_hdf5_atexit = [] {
+  H5dont_atexit();
+  return true;
+}();
+}  // namespace
+
 void quiet_errors() {
   static const bool done = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -24,7 +37,12 @@ namespace {
 
 herr_t innermost_cb(unsigned n, const H5E_error2_t* err, void* data) {
   // Walking upward, entry 0 is where the failure started: the most specific message.
-  if (n == 0 && err->desc) *static_cast<std::string*>(data) = err->desc;
+  if (n == 0 && err->desc) {
+    // One line: some descriptions embed ctime()'s text, which ends in a newline.
+    std::string d = err->desc;
+    std::replace(d.begin(), d.end(), '\n', ' ');
+    *static_cast<std::string*>(data) = d;
+  }
   return 0;
 }
 

@@ -323,6 +323,7 @@ struct RecordWriter::Impl {
   bool have_sample = false, have_snapshot = false;
   std::int64_t last_sample_step = 0, last_snapshot_step = 0;
   bool failed = false;  // a write failed half-way: refuse further appends
+  bool flush_failed = false;  // a flush threw: its error has reached the caller once already
   bool closed = false;
 
   // Starts SWMR writing on a file whose layout exists, opens the datasets that grow and
@@ -370,12 +371,17 @@ struct RecordWriter::Impl {
   // Data first, then the counts that make it visible to readers: a kill between the two
   // leaves the previous counts, which describe data that is all on disk.
   void flush() {
-    if (!failed) write_block();
-    file.flush();
-    const std::int64_t c[3] = {static_cast<std::int64_t>(written.samples), static_cast<std::int64_t>(written.frames),
-                               static_cast<std::int64_t>(written.contacts)};
-    ds[kDsFlushedCounts].write_all(c, 3);
-    file.flush();
+    try {
+      if (!failed) write_block();
+      file.flush();
+      const std::int64_t c[3] = {static_cast<std::int64_t>(written.samples), static_cast<std::int64_t>(written.frames),
+                                 static_cast<std::int64_t>(written.contacts)};
+      ds[kDsFlushedCounts].write_all(c, 3);
+      file.flush();
+    } catch (const FormatError&) {
+      flush_failed = true;
+      throw;
+    }
   }
 
   void close() {
@@ -465,7 +471,9 @@ RecordWriter::~RecordWriter() {
   try {
     m_impl->close();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "formats: closing record failed: %s\n", e.what());
+    // After a failed write or flush the caller has that error already (a full disk fails
+    // again here); report only a failure that nothing else has.
+    if (!m_impl->failed && !m_impl->flush_failed) std::fprintf(stderr, "formats: closing record failed: %s\n", e.what());
   }
 }
 

@@ -18,6 +18,13 @@ add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300)
 
+# A full disk under a checkpoint, a record and a catalog: exit code 3, one-line message, no
+# signal, nothing half-written left, and a resume once there is space again (a tmpfs; skipped
+# where none can be mounted).
+add_test(NAME DiskFull.CheckpointRecordAndCatalogStopCleanlyAndResume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(DiskFull.CheckpointRecordAndCatalogStopCleanlyAndResume PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # shearsim --dry-run (run as a process too), old checkpoints' phi convention, and the
 # end-of-run quasi-static counters.
 add_executable(test_dry_run test_dry_run.cpp)
