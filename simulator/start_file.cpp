@@ -34,13 +34,13 @@ namespace {
 // Text helpers shared by both formats.
 
 [[noreturn]] void fail(const std::string& path, std::size_t line, const std::string& what) {
-  throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
+  throw StartFileError(path + ":" + std::to_string(line) + ": " + what);
 }
 
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error("cannot open '" + path + "' for reading: " + std::strerror(errno));
+    throw StartFileError("cannot open '" + path + "' for reading: " + std::strerror(errno));
   }
   std::vector<std::string> lines;
   std::string s;
@@ -49,7 +49,7 @@ std::vector<std::string> read_lines(const std::string& path) {
     if (!s.empty() && s.back() == '\r') s.pop_back();
     lines.push_back(std::move(s));
   }
-  if (in.bad()) throw std::runtime_error("error while reading '" + path + "'");
+  if (in.bad()) throw StartFileError("error while reading '" + path + "'");
   return lines;
 }
 
@@ -200,11 +200,11 @@ void check_config(const StartConfig& c, const std::string& path) {
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) {
-    throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+    throw StartFileError("cannot open '" + path + "' for writing: " + std::strerror(errno));
   }
   out << text;
   out.flush();
-  if (!out) throw std::runtime_error("error while writing '" + path + "'");
+  if (!out) throw StartFileError("error while writing '" + path + "'");
 }
 
 std::string one_line(std::string s) {

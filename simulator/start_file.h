@@ -27,9 +27,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 namespace sim {
+
+// A start file that cannot be read, or whose content is not a usable packing (its message names
+// the file, and the line where there is one). shearsim reports it as a file error (exit code 3).
+struct StartFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // Unit systems of LAMMPS's `units` command that make sense for granular runs.
 // si: m, kg/m^3, m/s, rad/s. cgs: cm, g/cm^3, cm/s, rad/s.

@@ -1,6 +1,7 @@
 #include "simulator/app/config.h"
 
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -49,7 +50,8 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"contact.tau", &k.tau, "s", ">= 0", "normal damping time"},
       {"contact.mu0", &k.mu0, "1", "> 0", "Coulomb mu0 (ch) or plateau mu(0) (sh)"},
       {"contact.v_c", &k.v_c, "m/s", "> 0 (sh, unless slipperiness)", "Stribeck threshold speed Vc"},
-      {"contact.slipperiness", &c.slipperiness, "1", ">= 0 (0: use v_c)", "Sl = (d gdot / Vc)^alpha; sets Vc"},
+      {"contact.slipperiness", &c.slipperiness, "1", ">= 0 (0: use v_c)",
+       "Sl = (d gdot / Vc)^alpha; sets Vc (a contact.v_c given without it is used instead)"},
       {"contact.alpha", &k.alpha, "1", "> 0", "Stribeck exponent"},
       {"contact.limit_damping", &k.limit_damping, "", "true | false", "clamp attractive normal forces to 0"},
       {"protocol.seed", &c.seed, "1", ">= 0", "seed of the random placement"},
@@ -153,6 +155,99 @@ void rethrow_po(const std::exception& e) {
   throw std::invalid_argument(std::string("bad option: ") + e.what());
 }
 
+// One key = value line of an INI text, its key prefixed by the section, and its line number.
+struct IniEntry {
+  std::string key, value;
+  int line;
+};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// The INI syntax of Boost's config-file parser ([section] lines prefix the keys after them
+// with "section.", '#' starts a comment, blanks around keys and values are dropped), read
+// here so that every error names its source and line. A leading UTF-8 byte-order mark (what
+// some editors write) is skipped; a key given twice is refused.
+std::vector<IniEntry> read_ini(const std::string& text, const std::string& source) {
+  std::vector<IniEntry> out;
+  std::map<std::string, int> first_line;
+  std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
+  std::string raw, section;
+  for (int n = 1; std::getline(in, raw); ++n) {
+    const std::string where = source + " line " + std::to_string(n) + ": ";
+    std::string s = raw;
+    if (const auto h = s.find('#'); h != std::string::npos) s.erase(h);
+    s = trim(s);
+    if (s.empty()) continue;
+    if (s.front() == '[') {
+      if (s.back() != ']' || s.size() < 3)
+        throw std::invalid_argument(where + "'" + s + "' is not a [section] line");
+      section = trim(s.substr(1, s.size() - 2)) + ".";
+      continue;
+    }
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || trim(s.substr(0, eq)).empty())
+      throw std::invalid_argument(where + "'" + s + "' is neither key = value, a [section] nor a # comment");
+    IniEntry e{section + trim(s.substr(0, eq)), trim(s.substr(eq + 1)), n};
+    if (const auto it = first_line.find(e.key); it != first_line.end())
+      throw std::invalid_argument(where + e.key + " is given again (first on line " + std::to_string(it->second) + ")");
+    first_line[e.key] = n;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+// Stores INI entries into vm one by one, so that a refusal names its line; keys already in vm
+// (command-line overrides, stored first) keep their values, as with Boost's own parser.
+void store_ini(const std::vector<IniEntry>& entries, const po::options_description& desc, po::variables_map& vm,
+               const std::string& source) {
+  for (const IniEntry& e : entries) {
+    const std::string where = source + " line " + std::to_string(e.line) + ": ";
+    if (!desc.find_nothrow(e.key, false)) {
+      std::string hint;
+      if (e.key.find('.') == std::string::npos)
+        for (const auto& o : desc.options())
+          if (const std::string& name = o->long_name(); name.size() > e.key.size() + 1 &&
+              name.compare(name.size() - e.key.size() - 1, std::string::npos, "." + e.key) == 0)
+            hint = " (did you mean " + name + ", under [" + name.substr(0, name.find('.')) + "]?)";
+      throw std::invalid_argument(where + "unknown option '" + e.key + "'" + hint);
+    }
+    po::option o(e.key, {e.value});
+    o.original_tokens = {e.key, e.value};
+    po::parsed_options one(&desc);
+    one.options.push_back(std::move(o));
+    try {
+      po::store(one, vm);
+    } catch (const std::exception& x) {
+      throw std::invalid_argument(where + x.what());
+    }
+  }
+}
+
+// Sl has a default (so that the defaults are a valid scene) and wins over v_c when both are set;
+// a v_c that the user gave while leaving Sl at its default is what the user meant.
+void explicit_v_c_wins(const po::variables_map& vm, Config& c) {
+  if (vm.count("contact.v_c") && !vm["contact.v_c"].defaulted() && vm["contact.slipperiness"].defaulted())
+    c.slipperiness = 0;
+}
+
+// The text of a --config file, with a message naming the option and the path when it cannot be
+// read, is a directory, or holds no option at all (an empty scene would silently be the
+// defaults, a run of days).
+std::string read_config_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument("--config: '" + path + "' is a directory, not an INI file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("--config: cannot open '" + path + "': " + std::strerror(errno));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::invalid_argument("--config: cannot read '" + path + "': " + std::strerror(errno));
+  return text;
+}
+
 }  // namespace
 
 Cli parse_command_line(int argc, const char* const* argv) {
@@ -171,7 +266,15 @@ Cli parse_command_line(int argc, const char* const* argv) {
   all.add(general).add(scene);
   po::variables_map vm;
   try {
-    po::store(po::parse_command_line(argc, argv, all), vm);
+    if (argc <= 1)
+      throw std::invalid_argument("no scene given: run shearsim --config FILE (simulator/scenes/ has examples), "
+                                  "shearsim --resume CHECKPOINT, or shearsim --help");
+    const po::parsed_options parsed = po::parse_command_line(argc, argv, all);
+    for (const auto& o : parsed.options)
+      if (o.position_key >= 0)
+        throw std::invalid_argument("unexpected argument '" + o.value.front() +
+                                    "': a scene file is given as --config FILE, a checkpoint as --resume FILE");
+    po::store(parsed, vm);
     if (vm.count("help")) {
       std::ostringstream s;
       s << all;
@@ -181,9 +284,11 @@ Cli parse_command_line(int argc, const char* const* argv) {
     }
     if (vm.count("config")) {
       const std::string path = vm["config"].as<std::string>();
-      std::ifstream in(path);
-      if (!in) throw std::invalid_argument("--config: cannot open '" + path + "'");
-      po::store(po::parse_config_file(in, scene, false), vm);
+      const std::vector<IniEntry> entries = read_ini(read_config_file(path), path);
+      if (entries.empty())
+        throw std::invalid_argument("--config: '" + path + "' holds no option (empty, or comments only); "
+                                    "simulator/scenes/ has complete scenes");
+      store_ini(entries, scene, vm, path);
     }
     po::notify(vm);
   } catch (const std::invalid_argument&) {
@@ -191,6 +296,7 @@ Cli parse_command_line(int argc, const char* const* argv) {
   } catch (const std::exception& e) {
     rethrow_po(e);
   }
+  explicit_v_c_wins(vm, cli.config);
   bool output_file_given = false;  // on the command line (an INI's file = ... is overridden by --output)
   for (int a = 1; a < argc; ++a) output_file_given |= std::string(argv[a]).rfind("--output.file", 0) == 0;
   if (vm.count("output") && output_file_given)
@@ -221,7 +327,8 @@ Cli parse_command_line(int argc, const char* const* argv) {
   return cli;
 }
 
-Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved) {
+Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved,
+                      const std::string& source) {
   Config c;
   auto table = option_table(c);
   po::options_description scene = describe(table);
@@ -230,9 +337,11 @@ Config parse_ini_text(const std::string& ini, const std::vector<std::string>& ov
     std::vector<std::string> args;
     for (const auto& o : overrides) args.push_back("--" + o);
     po::store(po::command_line_parser(args).options(scene).run(), vm);
-    std::istringstream in(ini);
-    po::store(po::parse_config_file(in, scene, false), vm);
+    store_ini(read_ini(ini, source), scene, vm, source);
     po::notify(vm);
+    explicit_v_c_wins(vm, c);
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const std::exception& e) {
     rethrow_po(e);
   }
@@ -363,6 +472,11 @@ void validate(Config& c) {
       bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
     c.phi_mobile = v_mobile / (area * c.z0);
     c.phi_paper = (v_mobile + v_wall) / (area * c.z0);
+    // The placement box (Z0 phi_mobile / phi_init) must be taller than Z0, or "compression"
+    // would pull the top wall outward.
+    if (!(c.phi_init < c.phi_mobile))
+      bad("protocol.phi_init", "below the mobile spheres' packing fraction at Z0 (" + num(c.phi_mobile) +
+          " for scene.phi = " + num(c.phi) + ")", num(c.phi_init));
     c.shear_rate = c.wall_speed / c.z0;
     // A stage longer than 2^62 steps cannot be counted (and would never end): refuse it.
     const double shear_steps = c.strain_target * c.z0 / (c.wall_speed * c.dt);

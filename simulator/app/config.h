@@ -27,7 +27,9 @@ struct Config {
   double mass = 1e-3;          // kg, every mobile sphere
   // [contact]
   ContactParams contact;
-  double slipperiness = 0;     // Sl; if > 0, v_c = d gdot / Sl^(1/alpha)
+  double slipperiness = 0.01;  // Sl; if > 0, v_c = d gdot / Sl^(1/alpha). The default makes the
+                               // defaults a valid scene (the paper's, SH at Sl = 0.01); a v_c given
+                               // without a slipperiness is used as it is (see parse_command_line)
   // [protocol]
   std::int64_t seed = 1;         // >= 0 (an unsigned option would take -1 as 2^64 - 1)
   double phi_init = 0.3;        // packing fraction of the oversized box of the random placement
@@ -88,7 +90,8 @@ struct Cli {
 // Parses argv (and the --config file). Throws std::invalid_argument with a clear message.
 Cli parse_command_line(int argc, const char* const* argv);
 // Parses an INI text plus overrides (used when resuming from a checkpoint's stored config).
-Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved);
+Config parse_ini_text(const std::string& ini, const std::vector<std::string>& overrides, std::string* resolved,
+                      const std::string& source = "configuration text");
 // Checks ranges and derives z0 and shear_rate. Throws std::invalid_argument.
 void validate(Config& c);
 // Volume of the generated mobile spheres, and the part of the two generated wall lattices

@@ -7,6 +7,7 @@
 #include "formats/record.h"
 #include "simulator/app/accuracy.h"
 #include "simulator/app/run.h"
+#include "simulator/start_file.h"
 
 int main(int argc, char** argv) {
   try {
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "shearsim: %s\n", e.what());
     return 2;
   } catch (const formats::FormatError& e) {
+    std::fprintf(stderr, "shearsim: file error: %s\n", e.what());
+    return 3;
+  } catch (const sim::StartFileError& e) {
     std::fprintf(stderr, "shearsim: file error: %s\n", e.what());
     return 3;
   } catch (const sim::NumericalError& e) {

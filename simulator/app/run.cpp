@@ -50,7 +50,7 @@ Config checkpoint_config(const std::string& config_text, const std::vector<std::
   std::string text = config_text;
   static const std::regex has_key(R"((^|\n)[ \t]*phi_convention[ \t]*=)");
   if (!std::regex_search(text, has_key)) text = "[scene]\nphi_convention = mobile\n" + text;
-  Config c = parse_ini_text(text, overrides, ini);
+  Config c = parse_ini_text(text, overrides, ini, "the checkpoint's stored configuration");
   if (!c.start_file.empty()) scene_from_file(c);  // re-derives Z0, phi and Vc from the start packing
   return c;
 }

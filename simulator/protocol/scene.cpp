@@ -9,6 +9,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/start_file.h"
+#include "simulator/text.h"
 
 namespace sim {
 
@@ -211,18 +212,25 @@ Scene scene_from_file(Config& c) {
   }
   const std::string what = "start.file '" + c.start_file + "'";
   if (bottom.empty() || top.empty())
-    throw std::invalid_argument(what + " has no spheres of start.bottom_type = " + std::to_string(c.bottom_type) +
+    throw StartFileError(what + " has no spheres of start.bottom_type = " + std::to_string(c.bottom_type) +
                                 " or start.top_type = " + std::to_string(c.top_type) + " (both walls are needed)");
-  if (mobile.empty()) throw std::invalid_argument(what + " has no mobile spheres");
+  if (mobile.empty()) throw StartFileError(what + " has no mobile spheres");
   const double z_bottom = f.position[3 * bottom[0] + 2], z_top = f.position[3 * top[0] + 2];
   for (auto k : bottom)
     if (std::abs(f.position[3 * k + 2] - z_bottom) > 1e-9 * c.d)
-      throw std::invalid_argument(what + ": bottom-wall spheres are not in one plane (z = " +
+      throw StartFileError(what + ": bottom-wall spheres are not in one plane (z = " +
                                   std::to_string(f.position[3 * k + 2]) + " vs " + std::to_string(z_bottom) + ")");
   for (auto k : top)
     if (std::abs(f.position[3 * k + 2] - z_top) > 1e-9 * c.d)
-      throw std::invalid_argument(what + ": top-wall spheres are not in one plane");
-  if (!(z_top > z_bottom)) throw std::invalid_argument(what + ": top wall must lie above the bottom wall");
+      throw StartFileError(what + ": top-wall spheres are not in one plane");
+  if (!(z_top > z_bottom)) throw StartFileError(what + ": top wall must lie above the bottom wall");
+  for (auto k : mobile) {
+    const double z = f.position[3 * k + 2];
+    if (!(z > z_bottom && z < z_top))
+      throw StartFileError(what + ": mobile sphere id " + std::to_string(f.id[k]) + " lies outside the walls (z = " +
+                           num(z) + " m; the walls' centre planes are at z = " + num(z_bottom) + " and " + num(z_top) +
+                           " m)");
+  }
   double d_max = 0;
   for (auto k : mobile) d_max = std::max(d_max, f.diameter[k]);
   Particles& p = s.p;
@@ -241,7 +249,7 @@ Scene scene_from_file(Config& c) {
     const double r = 0.5 * f.diameter[k];
     const double vol = 4.0 / 3.0 * kPi * r * r * r;
     if (!(f.density[k] > 0))
-      throw std::invalid_argument(what + ": sphere id " + std::to_string(f.id[k]) + " has density <= 0");
+      throw StartFileError(what + ": sphere id " + std::to_string(f.id[k]) + " has density <= 0");
     volume += vol;
     push(k, f.diameter[k] < d_max ? kTypeSmall : kTypeLarge, f.density[k] * vol);
   }

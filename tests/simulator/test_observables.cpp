@@ -321,7 +321,7 @@ TEST(Observables, PhiGivesZ0InBothConventionsForThePaperScene) {
                        Case{0.622, "mobile", 16.415}}) {
     SCOPED_TRACE(std::string(k.convention) + " phi = " + std::to_string(k.phi));
     Config c;
-    c.contact.model = "ch";  // the default sh model would need a v_c
+    c.contact.model = "ch";
     c.phi = k.phi;
     c.phi_convention = k.convention;
     ASSERT_EQ(c.n_small, 576);
@@ -360,6 +360,7 @@ TEST(Observables, PhiGivesZ0InBothConventionsForAHandCountableBox) {
     c.box_y = 0.01;
     c.phi = kPi / 20;
     c.phi_convention = convention;
+    c.phi_init = 0.05;  // the placement box must be taller than Z0 (phi_mobile is 0.08 here)
     validate(c);
     const bool paper = convention == "paper";
     expect_rel(c.z0, (paper ? 4.06 : 2.06) * 20.0 / 12.0 * 0.01, "Z0");
