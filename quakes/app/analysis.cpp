@@ -8,7 +8,9 @@
 
 namespace quakes {
 
-Analysis analyse(const std::string& path, const Options& o, bool with_events) {
+namespace {
+
+Analysis analyse_unnamed(const std::string& path, const Options& o, bool with_events) {
   Analysis a;
   a.run = read_run(path);
   a.id.sha256 = sha256_file(path, &a.id.bytes);
@@ -27,6 +29,22 @@ Analysis analyse(const std::string& path, const Options& o, bool with_events) {
   }
   return a;
 }
+
+}  // namespace
+
+DataError naming(const std::string& path, const DataError& e) {
+  const std::string what = e.what();
+  return DataError(what.rfind(path + ":", 0) == 0 ? what : path + ": " + what);
+}
+
+Analysis analyse(const std::string& path, const Options& o, bool with_events) {
+  try {
+    return analyse_unnamed(path, o, with_events);
+  } catch (const DataError& e) {
+    throw naming(path, e);
+  }
+}
+
 
 double frac_below(const std::vector<double>& x, double level) {
   if (x.empty()) return 0.0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quakes/analysis/detect.h"
+#include "quakes/analysis/errors.h"
 #include "quakes/analysis/increments.h"
 #include "quakes/analysis/regime.h"
 #include "quakes/analysis/series.h"
@@ -35,7 +36,10 @@ struct Analysis {
 
 // Reads the record at path and analyses it with o's parameters; with_events adds the event
 // detection and the energy releases.
+// A DataError from the analysis of the record at path names that record.
 Analysis analyse(const std::string& path, const Options& o, bool with_events);
+// e's message prefixed with "path: " (unless it starts so already).
+DataError naming(const std::string& path, const DataError& e);
 
 // The regime label of an analysis made with events.
 RegimeResult regime_of(const Analysis& a, const Options& o);

@@ -238,7 +238,17 @@ double median_step(const std::vector<double>& t) {
   return median(d);
 }
 
+void spectrum_of(const Options& o);
+
 void cmd_spectrum(const Options& o) {
+  try {
+    spectrum_of(o);
+  } catch (const DataError& e) {
+    throw naming(o.inputs[0], e);
+  }
+}
+
+void spectrum_of(const Options& o) {
   const Run run = read_run(o.inputs[0]);
   InputIdentity id;
   id.sha256 = sha256_file(o.inputs[0], &id.bytes);
