@@ -92,9 +92,14 @@ TEST(Cli, DetectFindsThePlantedEventsWithSnapshots) {
 
 TEST(Cli, SummaryJsonAndRegimeLabels) {
   TempDir dir;
-  synth::write_record(dir.file("type1.h5"), synth::sawtooth(3, cli_sawtooth(0.0)));
+  const synth::Series type1 = synth::sawtooth(3, cli_sawtooth(0.0));
+  synth::write_record(dir.file("type1.h5"), type1);
   synth::write_record(dir.file("type2.h5"), synth::sawtooth(4, cli_sawtooth(1.0)));
   synth::write_record(dir.file("noise.h5"), synth::pure_noise(5, {6000, 0.01, 0, 0}));
+  // the mean n_C of the written shear series, summed here in the plain order
+  double sum_nC = 0;
+  for (double v : type1.n_C) sum_nC += v;
+  const double mean_nC_written = sum_nC / static_cast<double>(type1.n_C.size());
   // Packed but quiet: rho_EE creeps up (F(0) far below 0.5), n_C has no jumps.
   synth::Series quiet = synth::pure_noise(6, {6000, 0.01, 0, 0});
   for (std::size_t i = 0; i < quiet.rho_EE.size(); ++i) quiet.rho_EE[i] += 0.01 * static_cast<double>(i);
@@ -129,7 +134,7 @@ TEST(Cli, SummaryJsonAndRegimeLabels) {
   EXPECT_EQ(runs[3]["regime"].str, "full_friction");
   EXPECT_EQ(runs[4]["regime"].str, "free_slipping");
   EXPECT_DOUBLE_EQ(runs[0]["max_inertia_number"].num, 1e-4);
-  EXPECT_DOUBLE_EQ(runs[0]["mean_nC"].num, runs[0]["mean_nC"].num);
+  EXPECT_NEAR(runs[0]["mean_nC"].num, mean_nC_written, 1e-12 * mean_nC_written);
   const Json& p = runs[0]["parameters"];
   EXPECT_EQ(p["detect"]["threshold"].num, 5);
   EXPECT_EQ(p["increments"]["dt_q"].num, 0.006);

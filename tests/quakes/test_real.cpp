@@ -1,11 +1,14 @@
 // tests/quakes/test_real.cpp -- the toolkit on a real record of the simulator's tiny scene
 // (written by the CTest fixture quakes_tiny_record, see CMakeLists.txt): the run reads as a
-// shear-stage series, and detect, stats, spectrum, summary --json, regime and catalog
-// succeed with sane numbers. The results are printed for the closing notes.
+// shear-stage series, the summary's counts and means agree with `quakes detect` and with the
+// record's own series, and stats, spectrum, regime and catalog succeed. The results are
+// printed for the closing notes.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <string>
 
 #include "formats/catalog.h"
 #include "quakes/analysis/steady.h"
@@ -32,27 +35,48 @@ TEST(RealRecord, ReadsAsAShearStageSeries) {
   EXPECT_FALSE(r.snapshot_steps.empty());
 }
 
-TEST(RealRecord, SummaryJsonIsSane) {
+// The summary's counts and means against two other paths: the rows of `quakes detect` (its
+// events and their types) and the record's own shear series summed here.
+TEST(RealRecord, SummaryAgreesWithDetectAndWithTheRecordsSeries) {
   TempDir dir;
   const auto r = run(kQuakes + " summary --json " + kRecord, dir);
   ASSERT_EQ(r.rc, 0) << r.err;
   const Json j = parse_json(r.out);
   std::printf("tiny scene: %s", r.out.c_str());
-  EXPECT_GE(j["n_events"].num, 0);
-  EXPECT_EQ(j["n_events"].num, j["n_type1"].num + j["n_type2"].num);
-  const std::string regime = j["regime"].str;
-  EXPECT_TRUE(regime == "full_friction" || regime == "type_I_quaking" || regime == "mixed" ||
-              regime == "type_II_quaking" || regime == "fully_unjammed" || regime == "free_slipping")
-      << regime;
-  EXPECT_GE(j["corr_drho_dn"].num, -1.0);
-  EXPECT_LE(j["corr_drho_dn"].num, 1.0);
-  EXPECT_GE(j["cdf_drho_at_zero"].num, 0.0);
-  EXPECT_LE(j["cdf_drho_at_zero"].num, 1.0);
-  EXPECT_LE(j["cdf_drho_ci_low"].num, j["cdf_drho_at_zero"].num);
-  EXPECT_GE(j["frac_drho_below_minus_0p1"].num, 0.0);
-  EXPECT_GT(j["mean_nC"].num, 3.0);
-  EXPECT_LT(j["mean_nC"].num, 12.0);
-  EXPECT_GT(j["mean_rhoEE"].num, 0.0);
+
+  const auto d = run(kQuakes + " detect " + kRecord, dir);
+  ASSERT_EQ(d.rc, 0) << d.err;
+  std::istringstream rows(d.out);
+  std::string line;
+  int events = 0, type1 = 0, type2 = 0;
+  bool header = true;
+  while (std::getline(rows, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {  // the type is the 16th column
+      ASSERT_EQ(line.rfind("index_minus,", 0), 0u) << line;
+      header = false;
+      continue;
+    }
+    std::istringstream cols(line);
+    std::string cell;
+    for (int k = 0; k < 16; ++k) std::getline(cols, cell, ',');
+    ++events;
+    type1 += cell == "1";
+    type2 += cell == "2";
+  }
+  EXPECT_EQ(j["n_events"].num, events);
+  EXPECT_EQ(j["n_type1"].num, type1);
+  EXPECT_EQ(j["n_type2"].num, type2);
+
+  const quakes::Run series = quakes::read_run(kRecord);
+  double sum_nc = 0, sum_rho = 0;
+  for (std::size_t i = 0; i < series.n_C.size(); ++i) {
+    sum_nc += series.n_C[i];
+    sum_rho += series.rho_EE[i];
+  }
+  const double n = static_cast<double>(series.n_C.size());
+  EXPECT_NEAR(j["mean_nC"].num, sum_nc / n, 1e-12 * sum_nc / n);
+  EXPECT_NEAR(j["mean_rhoEE"].num, sum_rho / n, 1e-12 * sum_rho / n);
   // SPEC section 7: every run well inside the quasi-static limit.
   EXPECT_LT(j["max_inertia_number"].num, 1e-2);
   EXPECT_EQ(j["parameters"]["increments"]["dt_q"].num, 0.006);

@@ -108,7 +108,8 @@ TEST(Stats, BootstrapPValueIsHighForAPowerLawAndLowForAnExponential) {
   p.xmin_method = "stratified";
   const PowerLawFit bad = fit_power_law(e, p);
   ASSERT_TRUE(bad.fitted);
-  EXPECT_LE(bad.p_value, good.p_value);
+  // Clauset, Shalizi & Newman's rule: p <= 0.1 rules the power law out (0.04 here).
+  EXPECT_LE(bad.p_value, 0.1);
   // Same seed, same p-value.
   StatsParams again = no_bootstrap();
   again.p_precision = p.p_precision;

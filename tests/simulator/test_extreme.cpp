@@ -118,6 +118,41 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"alpha_2", {"contact.alpha=2", "contact.slipperiness=0", "contact.v_c=1e-4"}, nullptr}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
+// SPEC section 7's expectations for the two ends of the friction axes, on the tiny packing
+// (phi = 0.671), sheared to strain 0.02: near mu0 -> 0 at phi above ~0.64, n_C is near 6 or
+// more; high Sl looks like frictionless. The last is checked as a comparison with the other end:
+// n_C at Sl = 1e3 (and at mu0 = 0.001) lies nearer the frictionless n_C than the one of CH with
+// mu0 = 1.
+TEST(ExtremeExpectations, NearlyFrictionlessAndVerySlipperyLookFrictionless) {
+  const auto shear_mean_nc = [](const char* name, std::vector<std::string> law) {
+    law.push_back("protocol.strain_target=0.02");
+    run_simulation(cli_for(Case{name, law, nullptr}));
+    formats::RecordReader r(scratch(std::string(name) + ".h5").string());
+    const auto nc = r.observable("n_C").value;
+    const auto stage = r.sample_stage();
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < nc.size(); ++i)
+      if (stage[i] == 3) {
+        sum += nc[i];
+        ++n;
+      }
+    EXPECT_GT(n, 10) << name;
+    return sum / n;
+  };
+  const double frictionless = shear_mean_nc("expect_frictionless", {"contact.model=frictionless"});
+  const double ch_mu1 = shear_mean_nc("expect_ch_mu1", {"contact.model=ch", "contact.mu0=1"});
+  const double ch_small = shear_mean_nc("expect_ch_mu0001", {"contact.model=ch", "contact.mu0=0.001"});
+  const double sh_slippery = shear_mean_nc("expect_sh_sl1e3", {"contact.model=sh", "contact.slipperiness=1e3"});
+  std::printf("mean n_C in the shear: frictionless %.3f, CH mu0 = 1 %.3f, CH mu0 = 0.001 %.3f, SH Sl = 1e3 %.3f\n",
+              frictionless, ch_mu1, ch_small, sh_slippery);
+  EXPECT_GE(ch_small, 6.0);
+  EXPECT_GE(frictionless, 6.0);
+  EXPECT_LT(ch_mu1, frictionless) << "friction must lower n_C (SPEC 7: n_C falls as mu0 rises)";
+  EXPECT_LT(std::abs(ch_small - frictionless), std::abs(ch_mu1 - frictionless));
+  EXPECT_LT(std::abs(sh_slippery - frictionless), std::abs(ch_mu1 - frictionless));
+}
+
 TEST(ExtremeStiff, KnTimes1000RunsFromAPreparedStateAtAnAcceptedDt) {
   // Preparing with K_N x 1000 needs dt ~ 1e-7 s for millions of steps; instead the tiny
   // packing prepared at the paper's stiffness is handed to a 1000x stiffer law: its overlaps

@@ -130,9 +130,10 @@ Particles three_spheres() {
   return p;
 }
 
-std::unique_ptr<Engine> engine_at_rest() {
+std::unique_ptr<Engine> engine_at_rest(const std::string& model = "ch") {
   ContactParams cp;
-  cp.model = "ch";
+  cp.model = model;
+  cp.v_c = 1e-3;  // sh only
   cp.k_n = kKn;
   cp.k_t = kKn;
   cp.tau = 1e-3;  // irrelevant at rest (ddelta/dt = 0), kept at the paper's value
@@ -219,6 +220,26 @@ TEST(Observables, ContactNumberIsTheMeanOverMobileSpheresWithWallContacts) {
   const auto row = recorded_row(*e, kU / Geometry{}.Z0, "n_c");
   expect_rel(row[formats::kNC], (3.0 + 2.0 + 2.0) / 3.0, "n_C");
   EXPECT_EQ(row[formats::kNContacts], 5.0);  // touching pairs: 2 mobile-mobile + 3 mobile-wall
+}
+
+// The same configuration under the other two laws. At rest the normal observables do not
+// depend on the friction law, so they equal the CH row, whose values the tests around this one
+// check by hand; no contact slides, and the mean mu is mu(0) = mu0 = 1 for SH (Stribeck at zero
+// sliding speed) and 0 without friction.
+TEST(Observables, StribeckAndFrictionlessRowsAtRestMatchTheHandValues) {
+  const double shear_rate = kU / Geometry{}.Z0;
+  const auto ch = recorded_row(*engine_at_rest("ch"), shear_rate, "law_ch");
+  EXPECT_EQ(ch[formats::kMeanMu], 1.0);
+  for (const auto& [model, mu] : {std::pair<std::string, double>{"sh", 1.0}, {"frictionless", 0.0}}) {
+    SCOPED_TRACE(model);
+    const auto row = recorded_row(*engine_at_rest(model), shear_rate, "law_" + model);
+    for (int k : {formats::kNC, formats::kNContacts, formats::kRhoEE, formats::kBottomFx, formats::kBottomFz,
+                  formats::kTopFx, formats::kTopFz, formats::kShearStress, formats::kNormalStress})
+      EXPECT_EQ(row[k], ch[k]) << formats::kObservables[k].name;
+    EXPECT_EQ(row[formats::kFracSliding], 0.0);
+    EXPECT_EQ(row[formats::kMeanMu], mu);
+    EXPECT_EQ(row[formats::kRhoET], 0.0);
+  }
 }
 
 // rho_EE = sum over contacts of E_N = sqrt(R_ij) K_N delta^2.5 / 2.5, over X0 Y0 Z0 (Pa),
