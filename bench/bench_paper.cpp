@@ -1,8 +1,8 @@
 // bench_paper -- speed of the force loop on the paper's scene (SPEC section 2 defaults),
 // against LAMMPS on the same state, in one run.
 //
-// Prepares the paper scene at phi = 0.671 once (generate, compress, relax; cached as a
-// checkpoint), then from that same state:
+// Prepares the paper scene at phi = 0.671 once (generate, compress, relax; cached as the
+// checkpoint --state, by default bench_paper_state.ckpt.h5 in the working directory), then from that same state:
 //   1. shears for a fixed number of steps with each contact law and thread count (production
 //      kernel), and CH on 1 thread with the reference kernel, and prints microseconds per
 //      particle-step, contacts per particle and neighbour-list builds;

@@ -13,8 +13,8 @@
 namespace formats {
 namespace {
 
-// Sample rows are buffered and appended this many at a time: 28 datasets per append is
-// the cost to amortise. Chunk sizes aim at 32-200 KiB of raw data per chunk.
+// Sample rows are buffered and appended this many at a time: every append touches the
+// clock's three datasets and one per observable, the cost to amortise. Chunk sizes aim at 32-200 KiB of raw data per chunk.
 constexpr std::size_t kSampleBlock = 256;
 constexpr hsize_t kSampleChunkRows = 4096;
 constexpr hsize_t kFrameChunkRows = 256;

@@ -19,6 +19,18 @@ inline constexpr int kRecordSchemaVersion = 1;
 inline constexpr const char* kCheckpointSchemaName = "shearsim-checkpoint";
 inline constexpr int kCheckpointSchemaVersion = 1;
 
+// The values of /observables/stage/value: the protocol stage of each sample row (SPEC section 3).
+// The toolkit analyses only the shear stage's rows.
+inline constexpr std::int32_t kStageCompress = 0;
+inline constexpr std::int32_t kStageRelax = 1;
+inline constexpr std::int32_t kStageDecorrelate = 2;
+inline constexpr std::int32_t kStageShear = 3;
+
+// The /parameters entry holding Z0 (the wall gap, m), from which the toolkit gets the box
+// volume: section and key.
+inline constexpr const char* kParamDerivedSection = "derived";
+inline constexpr const char* kParamZ0 = "z0";
+
 // One scalar time series written every sample interval under /observables/<name>/.
 struct ObservableSpec {
   const char* name;
@@ -92,7 +104,7 @@ inline constexpr std::array<ObservableSpec, kObsCount> kObservables = {{
     {"max_damping", "kg/s", "largest contact damping K_N tau sqrt(R_ij delta) since the previous sample"},
     {"stability_margin", "1", "dt sqrt(k/m_ij) / (2 (sqrt(1+z^2) - z)) at the worst contact since the previous sample; must stay < 1"},
     {"n_damping_clamped", "1", "contacts whose normal force was clamped at zero by limit_damping since the previous sample"},
-    {"work_walls", "J", "work done by the walls on the mobile spheres since the start of the stage record"},
+    {"work_walls", "J", "work done by the walls on the mobile spheres since the run's first step (all stages, across resumes)"},
     {"dissipated_damping", "J", "energy dissipated by normal viscous damping, integrated"},
     {"dissipated_friction", "J", "energy dissipated by frictional sliding, integrated"},
     {"energy_residual", "1",
@@ -324,7 +336,7 @@ inline constexpr std::array<DatasetSpec, kCheckpointDatasetCount> kCheckpointDat
     {"/history/i", DType::kInt64, Shape::kH, "1", "sphere i of each tangential history pair (i < j)"},
     {"/history/j", DType::kInt64, Shape::kH, "1", "sphere j of each tangential history pair"},
     {"/history/xi", DType::kFloat64, Shape::kH3, "m", "tangential spring xi of each pair"},
-    {"/accumulators", DType::kFloat64, Shape::kA, "J", "run-integrated energy bookkeeping, simulator order"},
+    {"/accumulators", DType::kFloat64, Shape::kA, "mixed", "run-integrated bookkeeping, simulator order: energies (J), running maxima (m, ratios), counts and flags"},
 }};
 
 enum class AType : std::uint8_t { kInt64, kInt32, kFloat64, kString };

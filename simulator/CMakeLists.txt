@@ -1,15 +1,18 @@
+# Directories, each including only those before it (tests/house/include_graph.sh checks it):
+# core (particle data, text) <- contact, neighbour, parallel, integrate, start (start files)
+# <- kernel (the force passes) <- engine <- config (every option) <- record <- protocol <- app.
 add_library(simcore STATIC
-  engine.cpp
+  engine/engine.cpp
   kernel/fast_forces.cpp
   parallel/pool.cpp
   neighbour/verlet_list.cpp
+  start/start_file.cpp
+  config/config.cpp
+  record/recorder.cpp
   protocol/scene.cpp
   protocol/protocol.cpp
-  record/recorder.cpp
-  app/config.cpp
   app/run.cpp
-  app/accuracy.cpp
-  start_file.cpp)
+  app/accuracy.cpp)
 target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options Threads::Threads)
 target_compile_definitions(simcore PUBLIC SOURCE_DIR="${CMAKE_SOURCE_DIR}")

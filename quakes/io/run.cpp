@@ -57,7 +57,7 @@ Run read_run(const std::string& path) {
   r.box_y = h.box_y;
   for (const auto& p : h.parameters) r.parameters.push_back({p.section, p.key, p.value, p.unit});
   r.z0 = std::nan("");
-  if (const std::string* text = find_parameter(r, "derived", "z0")) {
+  if (const std::string* text = find_parameter(r, formats::kParamDerivedSection, formats::kParamZ0)) {
     char* end = nullptr;
     const double v = std::strtod(text->c_str(), &end);
     if (end != text->c_str() && std::isfinite(v) && v > 0) {

@@ -12,9 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "formats/schema.h"
+
 namespace quakes {
 
-inline constexpr std::int32_t kShearStage = 3;
+inline constexpr std::int32_t kShearStage = formats::kStageShear;
 
 // One attribute of /parameters/<section>, as the record stores it.
 struct RunParameter {

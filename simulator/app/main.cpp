@@ -7,7 +7,7 @@
 #include "formats/record.h"
 #include "simulator/app/accuracy.h"
 #include "simulator/app/run.h"
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 
 int main(int argc, char** argv) {
   try {

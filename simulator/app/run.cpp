@@ -14,7 +14,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/protocol/scene.h"
-#include "simulator/text.h"
+#include "simulator/core/text.h"
 
 namespace sim {
 

@@ -3,7 +3,7 @@
 
 #include <functional>
 
-#include "simulator/app/config.h"
+#include "simulator/config/config.h"
 #include "simulator/protocol/protocol.h"
 
 namespace sim {

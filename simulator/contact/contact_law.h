@@ -15,7 +15,6 @@ namespace sim::contact {
 
 template <class Normal, class Damping, class Tangential>
 struct ContactLaw {
-  using tangential_type = Tangential;
   static constexpr bool has_history = Tangential::active;
 
   Normal normal;

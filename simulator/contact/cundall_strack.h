@@ -25,13 +25,11 @@ template <class Friction>
 class CundallStrack {
  public:
   static constexpr bool active = Friction::active;
-  using friction_type = Friction;
 
   CundallStrack(double k_t, Friction friction) : m_k_t(k_t), m_friction(friction) {
     if (!(k_t > 0)) throw std::invalid_argument("contact.k_t must be > 0 Pa (got " + std::to_string(k_t) + ")");
   }
   const Friction& friction() const { return m_friction; }
-  double k_t() const { return m_k_t; }
 
   // Advances the history xi of one contact by dt and fills r.f_t, r.mu, r.sliding, r.e_friction.
   void update(const Geometry& g, Vec3& xi, double dt, Result& r) const {

@@ -65,7 +65,6 @@ class StribeckFriction {
     return m_mu0 * std::pow(v_eff / m_v_c, -m_alpha);
   }
   bool power_one() const { return m_alpha_one; }
-  double v_c() const { return m_v_c; }
 
  private:
   double m_mu0, m_v_c, m_alpha;

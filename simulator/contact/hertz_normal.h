@@ -19,7 +19,6 @@ class HertzNormal {
   explicit HertzNormal(double k_n) : m_k_n(k_n) {
     if (!(k_n > 0)) throw std::invalid_argument("contact.k_n must be > 0 Pa (got " + std::to_string(k_n) + ")");
   }
-  double k_n() const { return m_k_n; }
   // sqrt_dr = sqrt(delta R_ij) (m), delta (m): the forms the vectorised kernel calls.
   double force(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta; }
   double energy(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta * delta / 2.5; }

@@ -2,7 +2,7 @@
 //
 // CH (Coulomb-Hertz), SH (Stribeck-Hertz) and frictionless Hertz, all with Hertz normal force
 // and viscous normal damping (SPEC section 2). The run-time name (contact.model) maps to these
-// three instantiations only; see simulator/engine.cpp.
+// three instantiations only; see simulator/engine/engine.cpp.
 #pragma once
 
 #include "simulator/contact/contact_law.h"

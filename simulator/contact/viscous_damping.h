@@ -21,7 +21,6 @@ class ViscousDamping {
   }
   double force(double sqrt_dr, double ddelta_dt) const { return m_k_n_tau * sqrt_dr * ddelta_dt; }
   double force(const Geometry& g) const { return force(g.sqrt_dr, g.ddelta_dt); }
-  double coefficient(double sqrt_dr) const { return m_k_n_tau * sqrt_dr; }
   bool limit_damping() const { return m_limit; }
 
  private:

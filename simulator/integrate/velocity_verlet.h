@@ -6,7 +6,7 @@
 // with I = (2/5) m R^2. Only mobile spheres are integrated; walls are kinematic.
 #pragma once
 
-#include "simulator/state.h"
+#include "simulator/core/state.h"
 
 namespace sim {
 

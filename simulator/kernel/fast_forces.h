@@ -18,7 +18,7 @@
 // fixed block of kSphereBlock spheres and combined in block order: they depend on the sphere
 // count only, never on the thread count, the skin or the list.
 //
-// The reference kernel (simulator/forces.h) does the same physics one pair at a time; the
+// The reference kernel (simulator/kernel/forces.h) does the same physics one pair at a time; the
 // tests compare the two.
 #pragma once
 
@@ -27,9 +27,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "simulator/forces.h"
+#include "simulator/kernel/forces.h"
 #include "simulator/neighbour/verlet_list.h"
-#include "simulator/state.h"
+#include "simulator/core/state.h"
 
 namespace sim {
 

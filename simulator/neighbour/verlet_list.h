@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "simulator/state.h"
+#include "simulator/core/state.h"
 
 namespace sim {
 

@@ -6,7 +6,7 @@
 
 #include "formats/checkpoint.h"
 #include "simulator/integrate/step_control.h"
-#include "simulator/text.h"
+#include "simulator/core/text.h"
 
 namespace sim {
 

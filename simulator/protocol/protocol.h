@@ -16,17 +16,17 @@
 #include <string>
 #include <vector>
 
-#include "simulator/app/config.h"
-#include "simulator/engine.h"
+#include "simulator/config/config.h"
+#include "simulator/engine/engine.h"
 #include "simulator/protocol/rng.h"
 #include "simulator/record/recorder.h"
 
 namespace sim {
 
-inline constexpr std::int32_t kStageCompress = 0;
-inline constexpr std::int32_t kStageRelax = 1;
-inline constexpr std::int32_t kStageDecorrelate = 2;
-inline constexpr std::int32_t kStageShear = 3;
+using formats::kStageCompress;
+using formats::kStageDecorrelate;
+using formats::kStageRelax;
+using formats::kStageShear;
 const char* stage_name(std::int32_t stage);
 
 struct Segment {

@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "formats/checkpoint.h"
-#include "simulator/start_file.h"
-#include "simulator/text.h"
+#include "simulator/start/start_file.h"
+#include "simulator/core/text.h"
 
 namespace sim {
 
@@ -35,22 +35,6 @@ void add_walls(Particles& p, const Config& c, double top_z) {
 }
 
 }  // namespace
-
-void finish_particles(Particles& p) {
-  const std::size_t n = p.x.size();
-  p.v.resize(n, Vec3::Zero());
-  p.w.resize(n, Vec3::Zero());
-  p.f.assign(n, Vec3::Zero());
-  p.t.assign(n, Vec3::Zero());
-  p.f_damp.assign(n, Vec3::Zero());
-  p.f_tang.assign(n, Vec3::Zero());
-  p.inv_mass.assign(n, 0.0);
-  p.inv_inertia.assign(n, 0.0);
-  for (std::size_t i = 0; i < p.n_mobile; ++i) {
-    p.inv_mass[i] = 1.0 / p.mass[i];
-    p.inv_inertia[i] = 1.0 / (0.4 * p.mass[i] * p.radius[i] * p.radius[i]);
-  }
-}
 
 Scene generate_scene(const Config& c, Rng& rng) {
   Scene s;

@@ -12,10 +12,10 @@
 // the Config. So one prepared packing can start runs of different physics.
 #pragma once
 
-#include "simulator/app/config.h"
+#include "simulator/config/config.h"
 #include "simulator/protocol/rng.h"
-#include "simulator/start_file.h"
-#include "simulator/state.h"
+#include "simulator/start/start_file.h"
+#include "simulator/core/state.h"
 
 namespace sim {
 
@@ -29,9 +29,6 @@ Scene generate_scene(const Config& c, Rng& rng);
 Scene scene_from_file(Config& c);
 // The state of a checkpoint as a start configuration (x and y folded into the box).
 StartConfig start_config_of_checkpoint(const std::string& path);
-
-// Fills derived mass data (inverse mass and inertia) from radius and mass.
-void finish_particles(Particles& p);
 
 // The state as a start configuration (types 1, 2 mobile; 3 bottom wall; 4 top wall), for
 // write_lammps_data / write_extxyz: mobile densities from mass and radius, wall spheres given

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "simulator/protocol/scene.h"
 
 namespace sim {
 
@@ -145,8 +144,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     }
     double row[formats::kObsCount];
     sample_row(e, a, strain, shear_rate, m_config.d, row);
-    constexpr std::int32_t kShear = 3;  // protocol.h kStageShear
-    if (stage == kShear) {
+    if (stage == formats::kStageShear) {
       a.shear_samples += 1;
       if (!(row[formats::kInertiaNumber] <= kQuasiStaticInertia)) a.shear_samples_fast += 1;
     }

@@ -21,8 +21,8 @@
 
 #include "formats/checkpoint.h"
 #include "formats/record.h"
-#include "simulator/app/config.h"
-#include "simulator/engine.h"
+#include "simulator/config/config.h"
+#include "simulator/engine/engine.h"
 
 namespace sim {
 
@@ -33,7 +33,8 @@ struct Audit {
   double diss_friction = 0;
   double absorbed_tangential = 0;
   double e_ref = 0;          // elastic + kinetic energy when the record started
-  double prev_power = 0;     // wall power of the previous step (trapezoid rule)
+  double prev_power = 0;     // wall power of the last step; unused since the work is summed in leapfrog
+                             // form, kept as slot 4 of the checkpoint's /accumulators (their layout)
   double max_sqrt_dr = 0;    // running maxima since the previous sample
   double max_overlap = 0;
   double n_clamped = 0;
@@ -81,7 +82,6 @@ class Recorder {
   void after_step(const Engine& e, Audit& audit, std::int32_t stage, double strain, double shear_rate,
                   const ContactSink* sink, SampleClock clock = SampleClock::kSteps);
   void flush();
-  formats::RecordWriter* writer() { return m_writer.get(); }
   // Also hands every sample row to this function (the accuracy study collects them so).
   void set_on_sample(std::function<void(const Engine&, const double*)> f) { m_on_sample = std::move(f); }
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "simulator/app/config.h"
+#include "simulator/config/config.h"
 
 namespace testrun {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "simulator/contact/scenes.h"
-#include "simulator/forces.h"
+#include "simulator/kernel/forces.h"
 
 using namespace sim;
 using namespace sim::contact;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "simulator/engine.h"
+#include "simulator/engine/engine.h"
 #include "simulator/protocol/scene.h"
 
 using namespace sim;

@@ -1,5 +1,5 @@
 // The production force kernel (simulator/kernel/fast_forces.h) against the reference kernel
-// (simulator/forces.h) on a sheared tiny packing, for every contact law; its records and
+// (simulator/kernel/forces.h) on a sheared tiny packing, for every contact law; its records and
 // states bit for bit across thread counts; and Stribeck with a huge Vc equal to Coulomb bit
 // for bit through it.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 #include "formats/checkpoint.h"
 #include "formats/record.h"
 #include "simulator/app/run.h"
-#include "simulator/engine.h"
+#include "simulator/engine/engine.h"
 #include "simulator/kernel/fast_forces.h"
 #include "simulator/record/recorder.h"
 #include "tests/simulator/same_state.h"

@@ -21,7 +21,7 @@
 #include "simulator/app/run.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 
 using namespace sim;
 namespace fs = std::filesystem;

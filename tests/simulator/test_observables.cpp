@@ -25,12 +25,12 @@
 
 #include "formats/record.h"
 #include "formats/schema.h"
-#include "simulator/app/config.h"
-#include "simulator/engine.h"
+#include "simulator/config/config.h"
+#include "simulator/engine/engine.h"
 #include "simulator/protocol/protocol.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 
 #include "tests/simulator/run_helpers.h"
 
@@ -168,8 +168,7 @@ std::vector<double> recorded_row(const Engine& e, double shear_rate, const std::
     Audit audit;
     rec.after_step(e, audit, kStageShear, 0.0, shear_rate, nullptr);
     rec.flush();
-    rec.writer()->close();
-  }
+  }  // the recorder closes its record
   std::vector<double> row;
   {
     formats::RecordReader r(path);

@@ -13,7 +13,7 @@
 #include "simulator/integrate/velocity_verlet.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 #include "tests/simulator/run_helpers.h"
 #include "tests/simulator/same_state.h"
 

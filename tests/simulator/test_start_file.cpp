@@ -1,6 +1,6 @@
 // Start-file readers and writers: hand-made LAMMPS and extxyz files with known SI values,
 // write/read round trips, files read by LAMMPS itself and by ASE, and every refused input.
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

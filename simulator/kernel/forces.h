@@ -1,4 +1,4 @@
-// simulator/forces.h -- the force loop: one contact law over the Verlet list.
+// simulator/kernel/forces.h -- the force loop: one contact law over the Verlet list.
 //
 // For each listed pair (i asc, j asc) that touches, builds the contact Geometry, lets the law
 // evaluate it, and adds F = F_N n + F_T to i (minus to j) and the torques
@@ -17,7 +17,7 @@
 
 #include "simulator/contact/geometry.h"
 #include "simulator/neighbour/verlet_list.h"
-#include "simulator/state.h"
+#include "simulator/core/state.h"
 
 
 namespace sim {

@@ -1,4 +1,4 @@
-// simulator/app/config.h -- every option of shearsim: name, unit, default, allowed range.
+// simulator/config/config.h -- every option of shearsim: name, unit, default, allowed range.
 //
 // Options come from an INI file (sections [scene], [contact], [protocol], [integration],
 // [neighbour], [limits], [output], [start], [run]) and from --section.key=value overrides on
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "formats/record.h"
-#include "simulator/engine.h"
+#include "simulator/engine/engine.h"
 
 namespace sim {
 

@@ -1,4 +1,4 @@
-// simulator/state.h -- the simulated system as plain arrays.
+// simulator/core/state.h -- the simulated system as plain arrays.
 //
 // All spheres live in one set of arrays: mobile spheres [0, n_mobile), then the bottom wall
 // [n_mobile, n_mobile + n_bottom), then the top wall. Wall spheres are kinematic: infinite
@@ -52,7 +52,6 @@ struct Particles {
   std::vector<Vec3> f_damp, f_tang;
 
   std::size_t size() const { return x.size(); }
-  bool is_wall(std::size_t i) const { return i >= n_mobile; }
   bool is_top(std::size_t i) const { return i >= n_mobile + n_bottom; }
 };
 
@@ -62,6 +61,26 @@ inline void set_shearing(Walls& w, double u) {
   w.bottom_vx = -0.5 * u;
   w.top_vx = 0.5 * u;
   w.top_vz = 0;
+}
+
+// Fills the derived data of a particle set whose positions, masses and radii are given:
+// velocities and spins default to zero, forces and torques are cleared, and the inverse mass
+// and inverse moment of inertia (solid sphere, 2/5 m r^2) are set for mobile spheres (wall
+// spheres keep 0: they are not integrated).
+inline void finish_particles(Particles& p) {
+  const std::size_t n = p.x.size();
+  p.v.resize(n, Vec3::Zero());
+  p.w.resize(n, Vec3::Zero());
+  p.f.assign(n, Vec3::Zero());
+  p.t.assign(n, Vec3::Zero());
+  p.f_damp.assign(n, Vec3::Zero());
+  p.f_tang.assign(n, Vec3::Zero());
+  p.inv_mass.assign(n, 0.0);
+  p.inv_inertia.assign(n, 0.0);
+  for (std::size_t i = 0; i < p.n_mobile; ++i) {
+    p.inv_mass[i] = 1.0 / p.mass[i];
+    p.inv_inertia[i] = 1.0 / (0.4 * p.mass[i] * p.radius[i] * p.radius[i]);
+  }
 }
 
 // Gives every wall sphere its wall's velocity (walls do not rotate).

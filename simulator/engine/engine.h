@@ -1,9 +1,10 @@
-// simulator/engine.h -- one time step of the whole system, for the contact law of the scene.
+// simulator/engine/engine.h -- one time step of the whole system, for the contact law of the scene.
 //
 // The engine owns the state (particles, walls, box), the Verlet list and the step counter.
 // The contact law is fixed at construction: make_engine maps contact.model to one of the
 // instantiations listed in contact/scenes.h, so the force loop has no branch on the law.
-// After every force evaluation the engine checks, at O(1) cost per step:
+// After every force evaluation the engine checks (inside the force passes, which already visit
+// every sphere and contact):
 //   - the explicit stability limit  dt sqrt(k/m_ij) <= 2 (sqrt(1+z^2) - z),
 //     k = 1.5 K_N sqrt(R_ij delta), c = K_N tau sqrt(R_ij delta), z = c / (2 sqrt(k m_ij)),
 //     at the stiffest contact, with m_ij the smallest pair mass (SPEC section 2);
@@ -22,10 +23,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "simulator/forces.h"
+#include "simulator/kernel/forces.h"
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/parallel/pool.h"
-#include "simulator/state.h"
+#include "simulator/core/state.h"
 
 namespace sim {
 
@@ -100,7 +101,7 @@ class Engine {
   std::int64_t steps_parallel() const { return m_pool ? m_pool->steps_parallel() : 0; }
   std::int64_t steps_serial() const { return m_pool ? m_pool->steps_serial() : 0; }
   // Which force kernel steps the system: the production kernel, or the reference kernel
-  // (simulator/forces.h, one pair at a time) that tests and benchmarks compare it against.
+  // (simulator/kernel/forces.h, one pair at a time) that tests and benchmarks compare it against.
   enum class Kernel { fast, reference };
   Kernel kernel = Kernel::fast;
 

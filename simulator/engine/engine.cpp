@@ -1,4 +1,4 @@
-#include "simulator/engine.h"
+#include "simulator/engine/engine.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "simulator/contact/scenes.h"
 #include "simulator/integrate/velocity_verlet.h"
 #include "simulator/kernel/fast_forces.h"
-#include "simulator/text.h"
+#include "simulator/core/text.h"
 
 namespace sim {
 
@@ -380,8 +380,9 @@ void Engine::check_bounds(bool tallied) {
   const double margin = stability_margin(tally.max_sqrt_dr);
   if (margin > 1.0)
     throw NumericalError("time step past the stability limit at step " + std::to_string(step_count) +
-                         ": margin " + fmt(margin) + " > 1 at the contact of spheres id " +
-                         std::to_string(p.id[tally.worst_i]) + " and id " + std::to_string(p.id[tally.worst_j]));
+                         ": margin " + fmt(margin) + " > 1 at the stiffest contact (sqrt(R delta) = " + fmt(tally.max_sqrt_dr) +
+                         " m; the most overlapped pair is spheres id " + std::to_string(p.id[tally.worst_i]) + " and id " +
+                         std::to_string(p.id[tally.worst_j]) + "); choose integration.dt < " + fmt(dt / margin) + " s");
 }
 
 std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt, double skin, double max_ratio,

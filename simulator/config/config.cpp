@@ -1,4 +1,4 @@
-#include "simulator/app/config.h"
+#include "simulator/config/config.h"
 
 #include <charconv>
 #include <cstring>
@@ -12,7 +12,7 @@
 
 #include <boost/program_options.hpp>
 
-#include "simulator/text.h"
+#include "simulator/core/text.h"
 
 namespace po = boost::program_options;
 
@@ -504,7 +504,7 @@ std::vector<formats::Parameter> parameter_list(const Config& c_in) {
     const auto dot = name.find('.');
     out.push_back({name.substr(0, dot), name.substr(dot + 1), to_text(o.target), o.unit});
   }
-  out.push_back({"derived", "z0", exact(c.z0), "m"});
+  out.push_back({formats::kParamDerivedSection, formats::kParamZ0, exact(c.z0), "m"});
   out.push_back({"derived", "shear_rate", exact(c.shear_rate), "1/s"});
   out.push_back({"derived", "v_c", exact(c.contact.v_c), "m/s"});
   out.push_back({"derived", "phi", exact(c.phi_paper), "1"});

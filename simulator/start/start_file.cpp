@@ -1,5 +1,5 @@
 // LAMMPS data (atom_style sphere) and extended XYZ start files; see start_file.h.
-#include "simulator/start_file.h"
+#include "simulator/start/start_file.h"
 
 #include <algorithm>
 #include <array>

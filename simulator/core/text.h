@@ -1,4 +1,4 @@
-// simulator/text.h -- numbers in messages: short (6 significant digits) or exact (17).
+// simulator/core/text.h -- numbers in messages: short (6 significant digits) or exact (17).
 #pragma once
 
 #include <charconv>
