@@ -22,11 +22,23 @@ add_library(quakes_core STATIC
   io/event_export.cpp
   app/options.cpp
   app/analysis.cpp
+  app/report.cpp
   app/commands.cpp
+  app/increments_command.cpp
+  app/detect_command.cpp
+  app/catalog_command.cpp
+  app/regime_command.cpp
+  app/spectrum_command.cpp
+  app/stats_command.cpp
+  app/summary_command.cpp
+  app/export_command.cpp
   app/diagram_command.cpp)
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
-target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options)
+# nlohmann-json is public: quakes/io/json.h hands its type to the commands; libcrypto is
+# seen only by io/sha256.cpp.
+target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options
+  nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 target_include_directories(quakes_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(quakes_core code_version)
 

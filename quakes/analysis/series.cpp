@@ -84,7 +84,6 @@ StrainSampling strain_sampling(std::span<const double> strain) {
   s.step = median(steps);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const double dev = std::abs(steps[i] - s.step) / s.step;
-    s.max_rel_dev = std::max(s.max_rel_dev, dev);
     // A lag in samples means a strain step only if the sampling is regular.
     if (dev > 0.05)
       throw DataError("strain step between shear samples " + std::to_string(i) + " and " + std::to_string(i + 1) +

@@ -41,8 +41,7 @@ double variance(std::span<const double> x);
 double pearson(std::span<const double> x, std::span<const double> y);
 
 struct StrainSampling {
-  double step = 0;       // median strain step between samples
-  double max_rel_dev = 0;  // largest |step_k - step| / step
+  double step = 0;  // median strain step between samples
 };
 
 // Checks that strain rises at a fixed step (each step within 5 % of the median step) and

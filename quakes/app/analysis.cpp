@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "quakes/io/sha256.h"
 
@@ -45,7 +44,6 @@ Analysis analyse(const std::string& path, const Options& o, bool with_events) {
   }
 }
 
-
 double frac_below(const std::vector<double>& x, double level) {
   if (x.empty()) return 0.0;
   std::size_t n = 0;
@@ -65,23 +63,6 @@ RegimeResult regime_of(const Analysis& a, const Options& o) {
   in.mean_mu = a.mean_mu;
   in.strain_span = a.run.strain.back() - a.run.strain.front();
   return classify_regime(in, o.reg);
-}
-
-void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from) { to.insert(to.end(), from.begin(), from.end()); }
-
-std::string csv_parameter_lines(const std::vector<ParamEntry>& ps) {
-  std::string s;
-  for (const auto& p : ps)
-    s += "# [" + p.section + "] " + p.key + " = " + p.value + (p.unit.empty() ? "" : " (" + p.unit + ")") + "\n";
-  return s;
-}
-
-void emit(const Options& o, const std::string& text, OutputSet* extra) {
-  OutputSet local;
-  OutputSet& out = extra ? *extra : local;
-  if (!o.output.empty()) out.add_text(o.output, text);
-  out.commit();
-  if (o.output.empty()) std::fwrite(text.data(), 1, text.size(), stdout);
 }
 
 }  // namespace quakes

@@ -1,6 +1,6 @@
 // quakes/app/analysis.h -- what the subcommands share: the analysis of one record (its
-// increments, events, steady state and the regime label), and the writers of their outputs.
-// Each command's own formatting stays in its file (commands.cpp, diagram_command.cpp).
+// increments, events, steady state and the regime label). What their outputs share is in
+// report.h; each command's own formatting stays in its file (<name>_command.cpp).
 #pragma once
 
 #include <cstddef>
@@ -15,7 +15,6 @@
 #include "quakes/analysis/steady.h"
 #include "quakes/app/options.h"
 #include "quakes/io/catalog_export.h"
-#include "quakes/io/output.h"
 #include "quakes/io/run.h"
 
 namespace quakes {
@@ -46,25 +45,5 @@ RegimeResult regime_of(const Analysis& a, const Options& o);
 
 // Fraction of x below level (0 for an empty x).
 double frac_below(const std::vector<double>& x, double level);
-
-void append(std::vector<ParamEntry>& to, const std::vector<ParamEntry>& from);
-
-// The parameters of an output's options: the increments', then the given sections' (o.det,
-// o.reg, ...), in that order.
-template <class... Sections>
-std::vector<ParamEntry> option_parameters(const Options& o, const Sections&... s) {
-  std::vector<ParamEntry> ps = o.inc.entries();
-  (append(ps, s.entries()), ...);
-  return ps;
-}
-
-// "# [section] key = value (unit)" lines, one per parameter: the head of the CSV outputs.
-std::string csv_parameter_lines(const std::vector<ParamEntry>& ps);
-
-// Writes text to the -o file (atomically, with the rest of extra's files) or to stdout.
-void emit(const Options& o, const std::string& text, OutputSet* extra = nullptr);
-
-// Commands defined outside commands.cpp, called by run_command.
-void cmd_diagram(const Options& o);
 
 }  // namespace quakes

@@ -10,6 +10,7 @@
 #include "quakes/analysis/errors.h"
 #include "quakes/app/analysis.h"
 #include "quakes/app/commands.h"
+#include "quakes/app/report.h"
 
 namespace quakes {
 namespace {

@@ -1,48 +1,22 @@
-// quakes/io/json.h -- a minimal JSON writer (RFC 8259) for the toolkit's outputs.
+// quakes/io/json.h -- the toolkit's JSON outputs: built as nlohmann::ordered_json, whose keys
+// keep insertion order (so the same results always give the same text), and written on one
+// line by json_text.
 //
-// Doubles are written as the shortest text that reads back as the same double;
-// NaN and infinities, which JSON cannot hold, are written as null. Keys keep insertion
-// order, so the same results always give the same text.
+// json_text writes doubles as the shortest text that reads back as the same double
+// (std::to_chars: 3, 1e-04, -0), the form of every number in the CSV outputs and the stored
+// parameters; nlohmann's dump() would write 3.0, 0.0001 and -0.0. NaN and infinities, which
+// JSON cannot hold, are written as null (as dump() does). Everything else (strings, their
+// escapes, integers, booleans) is nlohmann's; bytes that are not UTF-8 are replaced by U+FFFD.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
 #include <string>
-#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace quakes {
 
-class JsonWriter {
- public:
-  JsonWriter& begin_object();
-  JsonWriter& end_object();
-  JsonWriter& begin_array();
-  JsonWriter& end_array();
-  JsonWriter& key(const std::string& k);
-  JsonWriter& value(double v);
-  JsonWriter& value(std::int64_t v);
-  JsonWriter& value(std::size_t v) { return value(static_cast<std::int64_t>(v)); }
-  JsonWriter& value(int v) { return value(static_cast<std::int64_t>(v)); }
-  JsonWriter& value(bool v);
-  JsonWriter& value(const std::string& v);
-  JsonWriter& value(const char* v) { return value(std::string(v)); }
-  JsonWriter& null();
-  template <class T>
-  JsonWriter& field(const std::string& k, const T& v) {
-    key(k);
-    return value(v);
-  }
-  JsonWriter& array(const std::vector<double>& v);
+using Json = nlohmann::ordered_json;
 
-  const std::string& str() const { return m_out; }
-
- private:
-  void separate();
-  std::string m_out;
-  std::vector<bool> m_first;  // per open container: no element written yet
-  bool m_after_key = false;
-};
-
-std::string json_escape(const std::string& s);
+std::string json_text(const Json& v);
 
 }  // namespace quakes

@@ -1,9 +1,12 @@
 #include "quakes/io/sha256.h"
 
-#include <array>
+#include <openssl/evp.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "formats/record.h"
@@ -11,111 +14,67 @@
 namespace quakes {
 namespace {
 
-constexpr std::array<std::uint32_t, 64> kK = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-
-std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
-
-class Sha256 {
+// One SHA-256 through OpenSSL's EVP digest interface. Its calls fail only when OpenSSL
+// cannot allocate or has no SHA-256 (a broken installation), not for any input.
+class Digest {
  public:
-  void update(const unsigned char* p, std::size_t n) {
-    m_length += n;
-    while (n > 0) {
-      const std::size_t take = std::min(n, 64 - m_fill);
-      std::memcpy(m_block.data() + m_fill, p, take);
-      m_fill += take;
-      p += take;
-      n -= take;
-      if (m_fill == 64) {
-        compress();
-        m_fill = 0;
-      }
-    }
+  Digest() : m_ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free) {
+    if (!m_ctx || EVP_DigestInit_ex(m_ctx.get(), EVP_sha256(), nullptr) != 1) fail("start");
+  }
+
+  void update(const void* p, std::size_t n) {
+    if (EVP_DigestUpdate(m_ctx.get(), p, n) != 1) fail("update");
   }
 
   std::string hex() {
-    // Padding: a 1 bit, zeros up to 56 bytes mod 64, then the bit length big-endian.
-    const std::uint64_t bits = m_length * 8;
-    const unsigned char one = 0x80, zero = 0;
-    update(&one, 1);
-    while (m_fill != 56) update(&zero, 1);
-    unsigned char len[8];
-    for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(bits >> (56 - 8 * i));
-    update(len, 8);
+    unsigned char md[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    if (EVP_DigestFinal_ex(m_ctx.get(), md, &n) != 1) fail("finish");
     static const char* digits = "0123456789abcdef";
     std::string out;
-    for (std::uint32_t v : m_h)
-      for (int s = 28; s >= 0; s -= 4) out.push_back(digits[(v >> s) & 0xf]);
+    for (unsigned int i = 0; i < n; ++i) {
+      out.push_back(digits[md[i] >> 4]);
+      out.push_back(digits[md[i] & 0xf]);
+    }
     return out;
   }
 
  private:
-  void compress() {
-    std::array<std::uint32_t, 64> w{};
-    for (int i = 0; i < 16; ++i)
-      w[i] = (std::uint32_t(m_block[4 * i]) << 24) | (std::uint32_t(m_block[4 * i + 1]) << 16) |
-             (std::uint32_t(m_block[4 * i + 2]) << 8) | std::uint32_t(m_block[4 * i + 3]);
-    for (int i = 16; i < 64; ++i) {
-      const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
-      const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
-      w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-    }
-    std::uint32_t a = m_h[0], b = m_h[1], c = m_h[2], d = m_h[3], e = m_h[4], f = m_h[5], g = m_h[6], h = m_h[7];
-    for (int i = 0; i < 64; ++i) {
-      const std::uint32_t t1 = h + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + kK[i] + w[i];
-      const std::uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
-      h = g;
-      g = f;
-      f = e;
-      e = d + t1;
-      d = c;
-      c = b;
-      b = a;
-      a = t1 + t2;
-    }
-    m_h[0] += a; m_h[1] += b; m_h[2] += c; m_h[3] += d;
-    m_h[4] += e; m_h[5] += f; m_h[6] += g; m_h[7] += h;
+  [[noreturn]] static void fail(const char* what) {
+    throw std::runtime_error(std::string("OpenSSL could not ") + what + " a SHA-256 digest");
   }
 
-  std::array<std::uint32_t, 8> m_h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                      0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::array<unsigned char, 64> m_block{};
-  std::size_t m_fill = 0;
-  std::uint64_t m_length = 0;
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> m_ctx;
+};
+
+struct CloseFile {
+  void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
 }  // namespace
 
 std::string sha256_hex(const std::string& bytes) {
-  Sha256 s;
-  s.update(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
-  return s.hex();
+  Digest d;
+  d.update(bytes.data(), bytes.size());
+  return d.hex();
 }
 
 std::string sha256_file(const std::string& path, std::int64_t* bytes_read) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw formats::FormatError(path + ": cannot open to checksum: " + std::strerror(errno));
-  Sha256 s;
+  const std::unique_ptr<std::FILE, CloseFile> file(std::fopen(path.c_str(), "rb"));
+  if (!file) throw formats::FormatError(path + ": cannot open to checksum: " + std::strerror(errno));
+  std::FILE* f = file.get();
+  Digest d;
   std::vector<unsigned char> buf(1 << 20);
   std::int64_t total = 0;
   for (;;) {
     const std::size_t n = std::fread(buf.data(), 1, buf.size(), f);
-    s.update(buf.data(), n);
+    d.update(buf.data(), n);
     total += static_cast<std::int64_t>(n);
-    if (n < buf.size()) break;
+    if (n < buf.size()) break;  // end of file or a read error, told apart below
   }
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw formats::FormatError(path + ": read error while checksumming");
+  if (std::ferror(f) != 0) throw formats::FormatError(path + ": read error while checksumming");
   if (bytes_read) *bytes_read = total;
-  return s.hex();
+  return d.hex();
 }
 
 }  // namespace quakes

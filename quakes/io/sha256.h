@@ -1,5 +1,5 @@
-// quakes/io/sha256.h -- SHA-256 (FIPS 180-4) of a byte string or a file, as 64 lowercase hex
-// digits: the input checksum stored in every catalog, comparable with `sha256sum`.
+// quakes/io/sha256.h -- SHA-256 of a byte string or a file (OpenSSL's libcrypto), as 64
+// lowercase hex digits: the input checksum stored in every catalog, comparable with `sha256sum`.
 #pragma once
 
 #include <cstdint>

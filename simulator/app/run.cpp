@@ -1,5 +1,6 @@
 #include "code_version.h"
 #include "simulator/app/run.h"
+#include "simulator/contact/scenes.h"
 
 #include "simulator/integrate/step_control.h"
 
@@ -117,7 +118,7 @@ std::string dry_run_text(const Cli& cli) {
   line("phi_mobile", c.phi_mobile, "mobile spheres only");
   o << "n_mobile = " << s.p.n_mobile << "\nn_wall = " << s.p.size() - s.p.n_mobile << "\n";
   line("shear_rate", c.shear_rate, "1/s");
-  if (c.contact.model == "sh") line("v_c", c.contact.v_c, "m/s");
+  if (contact::Laws::uses_v_c(c.contact.model)) line("v_c", c.contact.v_c, "m/s");
   line("dt_limit", dt_limit, "s, single contact at the overlap bound limits.max_overlap_ratio");
   line("dt_margin", std::max(c.dt, c.dt_prepare) / dt_limit,
        c.dt_auto ? "dt_prepare / dt_limit, must be < 1" : "max(dt, dt_prepare) / dt_limit, must be < 1");
@@ -217,7 +218,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
                    "spheres' halves count), phi_mobile = %.4f, gdot = %.4g 1/s%s\n",
                    engine->p.n_mobile, engine->p.size() - engine->p.n_mobile, c.z0, c.z0 / c.d, c.phi_paper,
                    c.phi_mobile, c.shear_rate,
-                   c.contact.model == "sh" ? (", Vc = " + num(c.contact.v_c, 4) + " m/s").c_str() : "");
+                   contact::Laws::uses_v_c(c.contact.model) ? (", Vc = " + num(c.contact.v_c, 4) + " m/s").c_str() : "");
   }
   const std::vector<Segment> segments = plan_segments(c, generated);
   RunIo io;

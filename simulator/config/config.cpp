@@ -12,6 +12,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "simulator/contact/scenes.h"
 #include "simulator/core/text.h"
 
 namespace po = boost::program_options;
@@ -30,8 +31,12 @@ struct OptionSpec {
   const char* help;
 };
 
-// The one list of options. Defaults are the values already in Config.
+// The one list of options. Defaults are the values already in Config. The law names come from
+// the law list (contact/scenes.h).
 std::vector<OptionSpec> option_table(Config& c) {
+  static const std::string law_names = contact::Laws::names(" | ");
+  static const std::string compress_names = "same | " + law_names;
+  static const std::string law_help = "friction law: " + contact::Laws::descriptions();
   ContactParams& k = c.contact;
   return {
       {"scene.phi", &c.phi, "1", "(0, 0.9)", "packing fraction in scene.phi_convention; sets Z0"},
@@ -44,7 +49,7 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"scene.box_x", &c.box_x, "m", "multiple of d, > 2 cut-off", "periodic span X0"},
       {"scene.box_y", &c.box_y, "m", "multiple of d, > 2 cut-off", "periodic span Y0"},
       {"scene.mass", &c.mass, "kg", "> 0", "mass of every mobile sphere"},
-      {"contact.model", &k.model, "", "ch | sh | frictionless", "friction law: Coulomb-Hertz, Stribeck-Hertz, none"},
+      {"contact.model", &k.model, "", law_names.c_str(), law_help.c_str()},
       {"contact.k_n", &k.k_n, "Pa", "> 0", "K_N, Hertz normal modulus"},
       {"contact.k_t", &k.k_t, "Pa", "> 0", "K_T, tangential modulus"},
       {"contact.tau", &k.tau, "s", ">= 0", "normal damping time"},
@@ -58,7 +63,7 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"protocol.phi_init", &c.phi_init, "1", "(0, 0.35]",
        "mobile-sphere packing fraction of the oversized placement box"},
       {"protocol.compress_speed", &c.compress_speed, "m/s", "> 0", "top-wall speed while compressing/dilating"},
-      {"protocol.compress_model", &c.compress_model, "", "same | ch | sh | frictionless",
+      {"protocol.compress_model", &c.compress_model, "", compress_names.c_str(),
        "contact law during the compression (same = contact.model); frictionless packs denser before jamming"},
       {"protocol.relax_time", &c.relax_time, "s", ">= 0", "rest at Z0 after compressing"},
       {"protocol.decorrelate_cycles", &c.decorrelate_cycles, "1", ">= 0", "dilate-shear-compress cycles before the shear"},
@@ -386,21 +391,20 @@ void validate(Config& c) {
   require(c.box_x > 0 && multiple_of(c.box_x, c.d), "scene.box_x", "a positive multiple of scene.d (square wall lattice)", c.box_x);
   require(c.box_y > 0 && multiple_of(c.box_y, c.d), "scene.box_y", "a positive multiple of scene.d (square wall lattice)", c.box_y);
   require(c.phi > 0 && c.phi < 0.9, "scene.phi", "in (0, 0.9)", c.phi);
-  if (c.contact.model != "ch" && c.contact.model != "sh" && c.contact.model != "frictionless")
-    bad("contact.model", "one of ch, sh, frictionless", "'" + c.contact.model + "'");
+  if (!contact::Laws::known(c.contact.model))
+    bad("contact.model", "one of " + contact::Laws::names(), "'" + c.contact.model + "'");
   require(c.contact.k_n > 0, "contact.k_n", "> 0 Pa", c.contact.k_n);
   require(c.contact.k_t > 0, "contact.k_t", "> 0 Pa", c.contact.k_t);
   require(c.contact.tau >= 0, "contact.tau", ">= 0 s", c.contact.tau);
-  if (c.contact.model != "frictionless") require(c.contact.mu0 > 0, "contact.mu0", "> 0", c.contact.mu0);
+  if (contact::Laws::uses_mu0(c.contact.model)) require(c.contact.mu0 > 0, "contact.mu0", "> 0", c.contact.mu0);
   require(c.contact.alpha > 0, "contact.alpha", "> 0", c.contact.alpha);
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
   if (c.seed < 0) bad("protocol.seed", ">= 0", std::to_string(c.seed));
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
   if (c.compress_model.empty()) c.compress_model = "same";  // as written by earlier versions
-  if (c.compress_model != "same" && c.compress_model != "ch" && c.compress_model != "sh" &&
-      c.compress_model != "frictionless")
-    bad("protocol.compress_model", "one of same, ch, sh, frictionless", "'" + c.compress_model + "'");
+  if (c.compress_model != "same" && !contact::Laws::known(c.compress_model))
+    bad("protocol.compress_model", "one of same, " + contact::Laws::names(), "'" + c.compress_model + "'");
   require(c.relax_time >= 0, "protocol.relax_time", ">= 0 s", c.relax_time);
   if (c.decorrelate_cycles < 0) bad("protocol.decorrelate_cycles", ">= 0", std::to_string(c.decorrelate_cycles));
   require(c.decorrelate_strain > 0, "protocol.decorrelate_strain", "> 0", c.decorrelate_strain);
@@ -488,11 +492,14 @@ void validate(Config& c) {
       bad("integration.dt_prepare", "large enough for protocol.relax_time to be fewer than 4.6e18 steps",
           num(c.dt_prepare) + " s, which gives " + num(relax_steps) + " steps");
   }
-  if ((c.contact.model == "sh" || c.compress_model == "sh") && c.start_file.empty()) {
-    if (c.slipperiness > 0)
-      c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
-    require(c.contact.v_c > 0, "contact.v_c", "> 0 m/s for the sh model (or set contact.slipperiness > 0)", c.contact.v_c);
-  }
+  if (c.start_file.empty()) derive_v_c(c);  // a start file's Z0 comes with the scene (scene_from_file)
+}
+
+void derive_v_c(Config& c) {
+  if (!contact::Laws::uses_v_c(c.contact.model) && !contact::Laws::uses_v_c(c.compress_model)) return;
+  if (c.slipperiness > 0) c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
+  const std::string range = "> 0 m/s for the " + c.contact.model + " model (or set contact.slipperiness > 0)";
+  require(c.contact.v_c > 0, "contact.v_c", range.c_str(), c.contact.v_c);
 }
 
 std::vector<formats::Parameter> parameter_list(const Config& c_in) {

@@ -94,6 +94,10 @@ Config parse_ini_text(const std::string& ini, const std::vector<std::string>& ov
                       const std::string& source = "configuration text");
 // Checks ranges and derives z0 and shear_rate. Throws std::invalid_argument.
 void validate(Config& c);
+// For a law that reads contact.v_c (contact/scenes.h), in the run or in its compression: Vc from
+// Sl when contact.slipperiness > 0 (v_c = d gdot / Sl^(1/alpha), gdot = c.shear_rate), then
+// refuses a v_c that is not > 0. Nothing for the other laws.
+void derive_v_c(Config& c);
 // Volume of the generated mobile spheres, and the part of the two generated wall lattices
 // between the wall centre planes (half of every wall sphere), m^3.
 double mobile_volume(const Config& c);

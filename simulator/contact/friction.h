@@ -6,17 +6,27 @@
 //                     mu = mu(0) (v / Vc)^-alpha for v >  Vc
 // v = |v_T| of the current step (m/s). Sl = (l gdot / Vc)^alpha with l = d (docs/model.md;
 // paper Fig. 1a and section II). alpha = 1 takes a division instead of pow().
+//
+// A policy names its law (model: the contact.model value), says which [contact] options it
+// reads (uses_mu0, uses_v_c: validation and the derivation of Vc from Sl follow them) and is
+// built from ContactParams (from). contact/scenes.h lists the policies; that list is the only
+// place a law is named.
 #pragma once
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "simulator/contact/params.h"
+
 namespace sim::contact {
 
 struct NoFriction {
   static constexpr bool active = false;
-  static constexpr const char* name = "frictionless";
+  static constexpr const char* model = "frictionless";
+  static constexpr const char* description = "Hertz with viscous damping, no friction";
+  static constexpr bool uses_mu0 = false, uses_v_c = false;
+  static NoFriction from(const ContactParams&) { return {}; }
   double mu(double) const { return 0.0; }
   template <bool kPowerOne>
   double mu_lanes(double) const { return 0.0; }
@@ -26,7 +36,10 @@ struct NoFriction {
 class CoulombFriction {
  public:
   static constexpr bool active = true;
-  static constexpr const char* name = "coulomb";
+  static constexpr const char* model = "ch";
+  static constexpr const char* description = "Coulomb-Hertz: constant mu = contact.mu0";
+  static constexpr bool uses_mu0 = true, uses_v_c = false;
+  static CoulombFriction from(const ContactParams& cp) { return CoulombFriction(cp.mu0); }
   explicit CoulombFriction(double mu0) : m_mu0(mu0) {
     if (!(mu0 > 0) || !std::isfinite(mu0))
       throw std::invalid_argument("contact.mu0 must be > 0 for the Coulomb model (got " + std::to_string(mu0) + ")");
@@ -43,7 +56,10 @@ class CoulombFriction {
 class StribeckFriction {
  public:
   static constexpr bool active = true;
-  static constexpr const char* name = "stribeck";
+  static constexpr const char* model = "sh";
+  static constexpr const char* description = "Stribeck-Hertz: mu falls as (v / contact.v_c)^-alpha above Vc";
+  static constexpr bool uses_mu0 = true, uses_v_c = true;
+  static StribeckFriction from(const ContactParams& cp) { return StribeckFriction(cp.mu0, cp.v_c, cp.alpha); }
   StribeckFriction(double mu0, double v_c, double alpha)
       : m_mu0(mu0), m_v_c(v_c), m_alpha(alpha), m_alpha_one(alpha == 1.0) {
     if (!(mu0 > 0) || !std::isfinite(mu0))

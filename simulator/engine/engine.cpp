@@ -387,28 +387,14 @@ void Engine::check_bounds(bool tallied) {
 
 std::unique_ptr<Engine> make_engine(Particles p, Box box, Walls walls, double dt, double skin, double max_ratio,
                                     const ContactParams& cp) {
-  using namespace contact;
-  const HertzNormal normal(cp.k_n);
-  const ViscousDamping damping(cp.k_n, cp.tau, cp.limit_damping);
-  if (cp.model == "ch") {
-    CoulombHertz law{normal, damping, CundallStrack<CoulombFriction>(cp.k_t, CoulombFriction(cp.mu0))};
-    return std::make_unique<EngineImpl<CoulombHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
-  }
-#ifndef SHEARSIM_CH_ONLY
-  if (cp.model == "sh") {
-    StribeckHertz law{normal, damping,
-                      CundallStrack<StribeckFriction>(cp.k_t, StribeckFriction(cp.mu0, cp.v_c, cp.alpha))};
-    return std::make_unique<EngineImpl<StribeckHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
-  }
-  if (cp.model == "frictionless") {
-    FrictionlessHertz law{normal, damping, CundallStrack<NoFriction>(cp.k_t, NoFriction{})};
-    return std::make_unique<EngineImpl<FrictionlessHertz>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
-  }
-#else
-  if (cp.model == "sh" || cp.model == "frictionless")
-    throw std::invalid_argument("contact.model = " + cp.model + " is not compiled into this build (SHEARSIM_CH_ONLY)");
-#endif
-  throw std::invalid_argument("contact.model must be one of ch, sh, frictionless (got '" + cp.model + "')");
+  std::unique_ptr<Engine> e;
+  const bool found = contact::Laws::visit(cp, [&](auto law) {
+    e = std::make_unique<EngineImpl<decltype(law)>>(law, std::move(p), box, walls, dt, skin, max_ratio, cp);
+  });
+  if (!found)
+    throw std::invalid_argument("contact.model must be one of " + contact::Laws::names() + " (got '" + cp.model +
+                                "')");
+  return e;
 }
 
 }  // namespace sim

@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "simulator/contact/params.h"
 #include "simulator/kernel/forces.h"
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/parallel/pool.h"
@@ -32,17 +33,6 @@ namespace sim {
 
 struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-struct ContactParams {
-  std::string model = "sh";  // "ch", "sh" or "frictionless"
-  double k_n = 1.5e6;        // Pa
-  double k_t = 1.5e6;        // Pa
-  double tau = 1e-3;         // s
-  double mu0 = 1.0;          // CH: mu0; SH: mu(0)
-  double v_c = 0;            // m/s, SH only
-  double alpha = 1.0;        // SH only
-  bool limit_damping = false;
 };
 
 class Engine {

@@ -254,11 +254,7 @@ Scene scene_from_file(Config& c) {
   c.phi_paper = (volume + wall_inside) / (c.box_x * c.box_y * c.z0);
   c.phi = c.phi_convention == "paper" ? c.phi_paper : c.phi_mobile;
   c.shear_rate = c.wall_speed / c.z0;
-  if (c.contact.model == "sh") {
-    if (c.slipperiness > 0) c.contact.v_c = c.d * c.shear_rate / std::pow(c.slipperiness, 1.0 / c.contact.alpha);
-    if (!(c.contact.v_c > 0))
-      throw std::invalid_argument("contact.v_c must be > 0 m/s for the sh model (or set contact.slipperiness > 0)");
-  }
+  derive_v_c(c);
   return s;
 }
 

@@ -181,6 +181,22 @@ const std::vector<Case>& cases() {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
+// The runs behind the record, checkpoint and unsheared inputs (tests/cli/CMakeLists.txt runs the
+// same two as the fixture bad_inputs_records).
+void make_records(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string tiny = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
+  const Outcome r = run_in(dir, {SHEARSIM_BIN, "--config", tiny, "--protocol.strain_target=0.5", "--output.file=record.h5",
+                                 "--output.checkpoint=ckpt.h5", "--output.snapshot_every=0", "--output.progress_seconds=0"},
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Outcome u = run_in(dir, {SHEARSIM_BIN, "--config", tiny, "--protocol.strain_target=0", "--output.file=unsheared.h5",
+                                 "--output.checkpoint=unsheared.ckpt.h5", "--output.progress_seconds=0"},
+                           dir);
+  ASSERT_EQ(u.code, 0) << u.err;
+  spit(dir / "done", "");
+}
+
 class BadInputs : public ::testing::TestWithParam<Case> {
  protected:
   static fs::path root() { return fs::temp_directory_path() / ("shearsim_bad_inputs" + std::to_string(::getpid())); }
@@ -208,18 +224,16 @@ class BadInputs : public ::testing::TestWithParam<Case> {
     spit(in / "junk.data", "LAMMPS data file\n\nmany atoms\n");
     spit(in / "junk.xyz", "3\nnot a Lattice line\n");
     // A checkpoint and a record (without snapshots) of a short tiny run (strain 0.5: the
-    // increments need that much), and a record that stops before the shear.
-    const fs::path make = root() / "make";
-    fs::create_directories(make);
-    const Outcome r = run_in(make, {SHEARSIM_BIN, "--config", in / "tiny.ini", "--protocol.strain_target=0.5",
-                                    "--output.file=record.h5", "--output.checkpoint=ckpt.h5",
-                                    "--output.snapshot_every=0", "--output.progress_seconds=0"}, root() / "logs");
-    ASSERT_EQ(r.code, 0) << r.err;
-    const Outcome u = run_in(make, {SHEARSIM_BIN, "--config", in / "tiny.ini", "--protocol.strain_target=0",
-                                    "--output.file=unsheared.h5", "--output.checkpoint=unsheared.ckpt.h5",
-                                    "--output.progress_seconds=0"}, root() / "logs");
-    ASSERT_EQ(u.code, 0) << u.err;
-    for (const char* f : {"record.h5", "ckpt.h5", "unsheared.h5"}) fs::copy_file(make / f, in / f);
+    // increments need that much), and a record that stops before the shear: made once by the
+    // CTest fixture bad_inputs_records into RECORDS_DIR (or here, when run by hand), and
+    // linked into this process's folder.
+    const fs::path made = RECORDS_DIR;
+    if (!fs::exists(made / "done")) make_records(made);
+    for (const char* f : {"record.h5", "ckpt.h5", "unsheared.h5"}) {
+      std::error_code ec;
+      fs::create_hard_link(made / f, in / f, ec);
+      if (ec) fs::copy_file(made / f, in / f);
+    }
     const std::string whole = slurp(in / "record.h5");
     spit(in / "truncated.h5", whole.substr(0, whole.size() / 2));
   }

@@ -7,7 +7,7 @@ gtest_discover_tests(test_start_file)
 
 # Contact laws, engine, whole runs of the tiny scene, the observables against hand computation,
 # and the production force kernel against the reference kernel and across thread counts.
-foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt)
+foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt test_laws)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
