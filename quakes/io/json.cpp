@@ -1,5 +1,7 @@
 #include "quakes/io/json.h"
 
+#include "quakes/analysis/errors.h"
+
 #include <charconv>
 #include <cmath>
 
@@ -13,9 +15,7 @@ void write_double(double x, std::string& out) {
     out += "null";
     return;
   }
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);  // shortest exact text
-  out.append(buf, res.ptr);
+  out += exact_text(x);
 }
 
 // A string, integer, boolean or null as nlohmann writes it.

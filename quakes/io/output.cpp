@@ -1,5 +1,7 @@
 #include "quakes/io/output.h"
 
+#include "quakes/analysis/errors.h"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -69,9 +71,7 @@ void OutputSet::commit() {
 std::string csv_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return exact_text(v);
 }
 
 }  // namespace quakes

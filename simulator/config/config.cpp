@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -112,9 +113,7 @@ std::string to_text(const Target& t) {
         if constexpr (std::is_same_v<T, bool>) {
           s << (*p ? "true" : "false");
         } else if constexpr (std::is_same_v<T, double>) {
-          char buf[32];
-          const auto r = std::to_chars(buf, buf + sizeof buf, *p);
-          s << std::string(buf, r.ptr);
+          s << exact(*p);
         } else {
           s << *p;
         }
@@ -356,7 +355,7 @@ Config parse_ini_text(const std::string& ini, const std::vector<std::string>& ov
 }
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 [[noreturn]] void bad(const std::string& option, const std::string& range, const std::string& got) {
   throw std::invalid_argument(option + " must be " + range + " (got " + got + ")");
 }

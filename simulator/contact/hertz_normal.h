@@ -13,6 +13,10 @@
 
 namespace sim::contact {
 
+// k = 1.5 K_N sqrt(delta R_ij) (N/m) for the given sqrt(delta R_ij) (m) or a sum of them: the one
+// home of this formula (stability limit, recorded maxima, messages).
+inline double hertz_stiffness(double k_n, double sqrt_dr) { return 1.5 * k_n * sqrt_dr; }
+
 class HertzNormal {
  public:
   static constexpr bool active = true;
@@ -24,7 +28,7 @@ class HertzNormal {
   double energy(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta * delta / 2.5; }
   double force(const Geometry& g) const { return force(g.sqrt_dr, g.delta); }
   double energy(const Geometry& g) const { return energy(g.sqrt_dr, g.delta); }
-  double stiffness(double sqrt_dr) const { return 1.5 * m_k_n * sqrt_dr; }
+  double stiffness(double sqrt_dr) const { return hertz_stiffness(m_k_n, sqrt_dr); }
 
  private:
   double m_k_n;

@@ -13,6 +13,10 @@
 
 namespace sim::contact {
 
+// c = K_N tau sqrt(delta R_ij) (kg/s) for the given sqrt(delta R_ij) (m) or a sum of them: the
+// one home of this formula (stability limit, recorded maxima, messages).
+inline double damping_coefficient(double k_n, double tau, double sqrt_dr) { return k_n * tau * sqrt_dr; }
+
 class ViscousDamping {
  public:
   static constexpr bool active = true;

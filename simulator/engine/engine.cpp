@@ -274,8 +274,8 @@ Engine::Engine(Particles p_in, Box box_in, Walls walls_in, double dt_in, double 
 namespace {
 // dt sqrt(k/m) / (2 (sqrt(1+z^2) - z)), z = c / (2 sqrt(k m)), with k and c of sqrt_dr.
 double margin_of(double dt, double k_n, double tau, double sqrt_dr, double m) {
-  const double k = 1.5 * k_n * sqrt_dr;
-  const double c = k_n * tau * sqrt_dr;
+  const double k = contact::hertz_stiffness(k_n, sqrt_dr);
+  const double c = contact::damping_coefficient(k_n, tau, sqrt_dr);
   if (k <= 0) return 0.0;
   const double omega = std::sqrt(k / m);
   const double z = c / (2.0 * std::sqrt(k * m));
@@ -372,8 +372,8 @@ void Engine::check_bounds(bool tallied) {
     if (last_particle_margin > 1.0)
       throw NumericalError("time step past the stability limit of the contact network at step " +
                            std::to_string(step_count) + ": sphere id " + std::to_string(p.id[worst]) +
-                           " has summed contact stiffness " + fmt(1.5 * contact.k_n * m_s_sum[worst]) +
-                           " N/m and damping " + fmt(contact.k_n * contact.tau * m_s_sum[worst]) +
+                           " has summed contact stiffness " + fmt(contact::hertz_stiffness(contact.k_n, m_s_sum[worst])) +
+                           " N/m and damping " + fmt(contact::damping_coefficient(contact.k_n, contact.tau, m_s_sum[worst])) +
                            " kg/s, margin " + fmt(last_particle_margin) + " > 1 at dt = " + fmt(dt) +
                            " s; choose integration.dt < " + fmt(dt / last_particle_margin) + " s");
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <set>
 #include <sstream>
@@ -15,7 +16,7 @@ namespace sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 void add_walls(Particles& p, const Config& c, double top_z) {
   const auto nx = static_cast<std::size_t>(std::llround(c.box_x / c.d));

@@ -1,9 +1,13 @@
 #include "code_version.h"
 #include "simulator/record/recorder.h"
 
+#include "simulator/contact/hertz_normal.h"
+#include "simulator/contact/viscous_damping.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 
 namespace sim {
@@ -79,7 +83,7 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
   double mass = 0, vol = 0;
   for (std::size_t i = 0; i < p.n_mobile; ++i) {
     mass += p.mass[i];
-    vol += 4.0 / 3.0 * 3.14159265358979323846 * p.radius[i] * p.radius[i] * p.radius[i];
+    vol += 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
   }
   const double rho_s = mass / vol;
   row[kStrain] = strain;
@@ -104,8 +108,8 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
                                         : std::numeric_limits<double>::infinity();
   row[kTopWallZ] = e.walls.top_z;
   row[kMaxOverlapRatio] = a.max_overlap;
-  row[kMaxStiffness] = 1.5 * e.contact.k_n * a.max_sqrt_dr;
-  row[kMaxDamping] = e.contact.k_n * e.contact.tau * a.max_sqrt_dr;
+  row[kMaxStiffness] = contact::hertz_stiffness(e.contact.k_n, a.max_sqrt_dr);
+  row[kMaxDamping] = contact::damping_coefficient(e.contact.k_n, e.contact.tau, a.max_sqrt_dr);
   row[kStabilityMargin] = e.stability_margin(a.max_sqrt_dr);
   row[kNDampingClamped] = a.n_clamped;
   row[kWorkWalls] = a.work_walls;
