@@ -265,17 +265,13 @@ bool g_fixed_threads = false;  // --fixed-threads
 // The prepared state as an engine shearing at the scene's wall speed.
 std::unique_ptr<Engine> sheared_engine(const formats::CheckpointData& ck, const Config& c, const std::string& model,
                                        int n_threads, Engine::Kernel kernel) {
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
   ContactParams cp = c.contact;
   cp.model = model;
-  auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, cp);
-  e->n_threads = n_threads;
-  e->kernel = kernel;
-  e->adaptive_threads = !g_fixed_threads;
-  restore_engine(*e, ck);
+  auto e = engine_from_checkpoint(ck, c.dt, c.skin, c.max_overlap_ratio, cp, [&](Engine& m) {
+    m.n_threads = n_threads;
+    m.kernel = kernel;
+    m.adaptive_threads = !g_fixed_threads;
+  });
   set_shearing(e->walls, c.wall_speed);
   return e;
 }

@@ -64,19 +64,14 @@ Row run_one(const formats::CheckpointData& ck, const Config& c, double dt, doubl
   Row row;
   row.dt = dt;
   row.safety = safety;
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
   std::unique_ptr<Engine> e;
   try {
-    e = make_engine(std::move(p), box, w, safety > 0 ? c.dt_prepare : dt, c.skin, c.max_overlap_ratio, c.contact);
+    e = engine_from_checkpoint(ck, safety > 0 ? c.dt_prepare : dt, c.skin, c.max_overlap_ratio, c.contact,
+                               [&](Engine& m) { m.n_threads = o.threads; });
   } catch (const std::invalid_argument& err) {
     row.status = std::string("refused: ") + err.what();
     return row;
   }
-  e->n_threads = o.threads;
-  restore_engine(*e, ck);
   const double z = e->walls.top_z;
   // the same shear stage as a run's (protocol.h), one segment, no checkpoints
   Segment g{"shear", kStageShear, dt, 0, c.wall_speed, Segment::End::kSteps, 0, 0, {}};

@@ -170,15 +170,12 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
     check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
     c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &ini);
     generated = c.start_file.empty();
-    Particles p;
-    Box box;
-    Walls walls;
-    from_checkpoint(ck, p, box, walls);
-    engine = make_engine(std::move(p), box, walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact);
-    if (c.dt_auto) auto_dt_cap(c, *engine);  // refuses a dt_max past the limit before anything is written
-    engine->n_threads = c.threads;
-    engine->spin_us = c.spin_us;
-    restore_engine(*engine, ck);
+    engine = engine_from_checkpoint(ck, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact,
+                                    [&](Engine& e) {
+                                      if (c.dt_auto) auto_dt_cap(c, e);  // refuses a bad dt_max before anything is written
+                                      e.n_threads = c.threads;
+                                      e.spin_us = c.spin_us;
+                                    });
     if (ck.dt > 0) engine->dt = ck.dt;  // the next step's (older checkpoints: set by the protocol's segment)
     rng.set_state(ck.rng_state);
     rs.segment = ck.stage;

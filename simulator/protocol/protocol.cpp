@@ -95,16 +95,12 @@ void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const
 
 std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& cp) {
   const formats::CheckpointData ck = to_checkpoint(e, "", "", 0, 0, 0, Audit{});
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
-  auto n = make_engine(std::move(p), box, w, e.dt, e.list.skin(), e.max_overlap_ratio, cp);
-  n->n_threads = e.n_threads;
-  n->kernel = e.kernel;
-  n->spin_us = e.spin_us;
-  n->adaptive_threads = e.adaptive_threads;
-  restore_engine(*n, ck);
+  auto n = engine_from_checkpoint(ck, e.dt, e.list.skin(), e.max_overlap_ratio, cp, [&](Engine& m) {
+    m.n_threads = e.n_threads;
+    m.kernel = e.kernel;
+    m.spin_us = e.spin_us;
+    m.adaptive_threads = e.adaptive_threads;
+  });
   n->walls = e.walls;
   n->tally = e.tally;
   n->last_particle_margin = e.last_particle_margin;

@@ -262,4 +262,17 @@ void restore_engine(Engine& e, const formats::CheckpointData& c) {
   e.list.set_histories(c.hist_i, c.hist_j, c.hist_xi);
 }
 
+std::unique_ptr<Engine> engine_from_checkpoint(const formats::CheckpointData& c, double dt, double skin,
+                                               double max_overlap_ratio, const ContactParams& cp,
+                                               const std::function<void(Engine&)>& configure) {
+  Particles p;
+  Box box;
+  Walls w;
+  from_checkpoint(c, p, box, w);
+  auto e = make_engine(std::move(p), box, w, dt, skin, max_overlap_ratio, cp);
+  if (configure) configure(*e);
+  restore_engine(*e, c);
+  return e;
+}
+
 }  // namespace sim

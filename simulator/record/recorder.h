@@ -98,8 +98,14 @@ class Recorder {
 // Full-state conversion for checkpoints.
 formats::CheckpointData to_checkpoint(const Engine& e, const std::string& config_text, const std::string& rng_state,
                                       std::int32_t segment, std::int64_t segment_step, double strain, const Audit& a);
-// Rebuilds particles and walls; the engine must then be made from them and restore_histories called.
+// Rebuilds particles and walls; the engine must then be made from them and restore_engine called.
 void from_checkpoint(const formats::CheckpointData& c, Particles& p, Box& box, Walls& w);
+// Step counter, time, neighbour list and tangential histories of the checkpoint.
 void restore_engine(Engine& e, const formats::CheckpointData& c);
+// The two above with make_engine between them: an engine of law cp at step dt in the checkpoint's
+// state. configure (threads, kernel, walls) runs on the new engine before the state goes in.
+std::unique_ptr<Engine> engine_from_checkpoint(const formats::CheckpointData& c, double dt, double skin,
+                                               double max_overlap_ratio, const ContactParams& cp,
+                                               const std::function<void(Engine&)>& configure = {});
 
 }  // namespace sim

@@ -52,13 +52,7 @@ formats::CheckpointData prepared_state(const std::string& name) {
 
 // An engine with law cp at step dt from that checkpoint (histories restored).
 std::unique_ptr<Engine> engine_from(const formats::CheckpointData& ck, const ContactParams& cp, double dt) {
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(ck, p, box, w);
-  auto e = make_engine(std::move(p), box, w, dt, 1e-3, 0.5, cp);
-  restore_engine(*e, ck);
-  return e;
+  return engine_from_checkpoint(ck, dt, 1e-3, 0.5, cp);
 }
 
 class Extreme : public ::testing::TestWithParam<Case> {};

@@ -77,17 +77,12 @@ Prepared prepare(const fs::path& dir, std::vector<std::string> extra) {
 // An engine on the prepared state, walls shearing at -U/2 and +U/2 as in the shear stage.
 std::unique_ptr<Engine> engine_from(const Prepared& s, const ContactParams& cp, Engine::Kernel kernel, int n_threads,
                                     bool adaptive = true) {
-  Particles p;
-  Box box;
-  Walls w;
-  from_checkpoint(s.ck, p, box, w);
-  set_shearing(w, s.config.wall_speed);
-  auto e = make_engine(std::move(p), box, w, s.config.dt, s.config.skin, s.config.max_overlap_ratio, cp);
-  e->kernel = kernel;
-  e->n_threads = n_threads;
-  e->adaptive_threads = adaptive;
-  restore_engine(*e, s.ck);
-  return e;
+  return engine_from_checkpoint(s.ck, s.config.dt, s.config.skin, s.config.max_overlap_ratio, cp, [&](Engine& e) {
+    set_shearing(e.walls, s.config.wall_speed);
+    e.kernel = kernel;
+    e.n_threads = n_threads;
+    e.adaptive_threads = adaptive;
+  });
 }
 
 // Largest |a_k - b_k| and largest |a_k| over the spheres (or pairs).

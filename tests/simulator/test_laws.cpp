@@ -110,13 +110,8 @@ TYPED_TEST(EveryLaw, EngineByModelNameStepsLikeTheReferenceKernel) {
   const formats::CheckpointData ck = formats::read_checkpoint(ckpt);
   const Config& c = cli.config;
   auto run = [&](Engine::Kernel kernel) {
-    Particles p;
-    Box box;
-    Walls w;
-    from_checkpoint(ck, p, box, w);
-    auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, c.contact);
-    restore_engine(*e, ck);
-    e->kernel = kernel;
+    auto e = engine_from_checkpoint(ck, c.dt, c.skin, c.max_overlap_ratio, c.contact,
+                                    [&](Engine& m) { m.kernel = kernel; });
     for (int k = 0; k < 300; ++k) e->step(true, nullptr);
     return e;
   };
