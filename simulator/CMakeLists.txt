@@ -8,6 +8,7 @@ add_library(simcore STATIC
   neighbour/verlet_list.cpp
   start/start_file.cpp
   config/config.cpp
+  config/ini.cpp
   record/recorder.cpp
   protocol/scene.cpp
   protocol/protocol.cpp

@@ -14,6 +14,7 @@
 #include <boost/program_options.hpp>
 
 #include "simulator/contact/scenes.h"
+#include "simulator/config/ini.h"
 #include "simulator/core/text.h"
 
 namespace po = boost::program_options;
@@ -159,97 +160,11 @@ void rethrow_po(const std::exception& e) {
   throw std::invalid_argument(std::string("bad option: ") + e.what());
 }
 
-// One key = value line of an INI text, its key prefixed by the section, and its line number.
-struct IniEntry {
-  std::string key, value;
-  int line;
-};
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-// The INI syntax of Boost's config-file parser ([section] lines prefix the keys after them
-// with "section.", '#' starts a comment, blanks around keys and values are dropped), read
-// here so that every error names its source and line. A leading UTF-8 byte-order mark (what
-// some editors write) is skipped; a key given twice is refused.
-std::vector<IniEntry> read_ini(const std::string& text, const std::string& source) {
-  std::vector<IniEntry> out;
-  std::map<std::string, int> first_line;
-  std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
-  std::string raw, section;
-  for (int n = 1; std::getline(in, raw); ++n) {
-    const std::string where = source + " line " + std::to_string(n) + ": ";
-    std::string s = raw;
-    if (const auto h = s.find('#'); h != std::string::npos) s.erase(h);
-    s = trim(s);
-    if (s.empty()) continue;
-    if (s.front() == '[') {
-      if (s.back() != ']' || s.size() < 3)
-        throw std::invalid_argument(where + "'" + s + "' is not a [section] line");
-      section = trim(s.substr(1, s.size() - 2)) + ".";
-      continue;
-    }
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || trim(s.substr(0, eq)).empty())
-      throw std::invalid_argument(where + "'" + s + "' is neither key = value, a [section] nor a # comment");
-    IniEntry e{section + trim(s.substr(0, eq)), trim(s.substr(eq + 1)), n};
-    if (const auto it = first_line.find(e.key); it != first_line.end())
-      throw std::invalid_argument(where + e.key + " is given again (first on line " + std::to_string(it->second) + ")");
-    first_line[e.key] = n;
-    out.push_back(std::move(e));
-  }
-  return out;
-}
-
-// Stores INI entries into vm one by one, so that a refusal names its line; keys already in vm
-// (command-line overrides, stored first) keep their values, as with Boost's own parser.
-void store_ini(const std::vector<IniEntry>& entries, const po::options_description& desc, po::variables_map& vm,
-               const std::string& source) {
-  for (const IniEntry& e : entries) {
-    const std::string where = source + " line " + std::to_string(e.line) + ": ";
-    if (!desc.find_nothrow(e.key, false)) {
-      std::string hint;
-      if (e.key.find('.') == std::string::npos)
-        for (const auto& o : desc.options())
-          if (const std::string& name = o->long_name(); name.size() > e.key.size() + 1 &&
-              name.compare(name.size() - e.key.size() - 1, std::string::npos, "." + e.key) == 0)
-            hint = " (did you mean " + name + ", under [" + name.substr(0, name.find('.')) + "]?)";
-      throw std::invalid_argument(where + "unknown option '" + e.key + "'" + hint);
-    }
-    po::option o(e.key, {e.value});
-    o.original_tokens = {e.key, e.value};
-    po::parsed_options one(&desc);
-    one.options.push_back(std::move(o));
-    try {
-      po::store(one, vm);
-    } catch (const std::exception& x) {
-      throw std::invalid_argument(where + x.what());
-    }
-  }
-}
-
 // Sl has a default (so that the defaults are a valid scene) and wins over v_c when both are set;
 // a v_c that the user gave while leaving Sl at its default is what the user meant.
 void explicit_v_c_wins(const po::variables_map& vm, Config& c) {
   if (vm.count("contact.v_c") && !vm["contact.v_c"].defaulted() && vm["contact.slipperiness"].defaulted())
     c.slipperiness = 0;
-}
-
-// The text of a --config file, with a message naming the option and the path when it cannot be
-// read, is a directory, or holds no option at all (an empty scene would silently be the
-// defaults, a run of days).
-std::string read_config_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw std::invalid_argument("--config: '" + path + "' is a directory, not an INI file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("--config: cannot open '" + path + "': " + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::invalid_argument("--config: cannot read '" + path + "': " + std::strerror(errno));
-  return text;
 }
 
 }  // namespace
@@ -379,7 +294,10 @@ double wall_volume_inside(const Config& c) {
   return c.box_x * c.box_y * kPi / 6.0 * c.d;
 }
 
-void validate(Config& c) {
+namespace {
+
+// [scene] and [contact]: sizes, counts, the box lattice, phi, the law and its parameters.
+void validate_scene_and_contact(Config& c) {
   require(c.d > 0, "scene.d", "> 0 m", c.d);
   require(c.mass > 0, "scene.mass", "> 0 kg", c.mass);
   constexpr std::int64_t kMaxSpheres = 100000000;  // far beyond any scene this code can run
@@ -398,6 +316,10 @@ void validate(Config& c) {
   if (contact::Laws::uses_mu0(c.contact.model)) require(c.contact.mu0 > 0, "contact.mu0", "> 0", c.contact.mu0);
   require(c.contact.alpha > 0, "contact.alpha", "> 0", c.contact.alpha);
   require(c.slipperiness >= 0, "contact.slipperiness", ">= 0 (0: use contact.v_c)", c.slipperiness);
+}
+
+// [protocol]: seed, placement, compression, rest, decorrelation cycles, wall speed, strain.
+void validate_protocol(Config& c) {
   if (c.seed < 0) bad("protocol.seed", ">= 0", std::to_string(c.seed));
   require(c.phi_init > 0 && c.phi_init <= 0.35, "protocol.phi_init", "in (0, 0.35] (random placement)", c.phi_init);
   require(c.compress_speed > 0, "protocol.compress_speed", "> 0 m/s", c.compress_speed);
@@ -411,6 +333,10 @@ void validate(Config& c) {
           c.decorrelate_dilation);
   require(c.wall_speed > 0, "protocol.wall_speed", "> 0 m/s", c.wall_speed);
   require(c.strain_target >= 0, "protocol.strain_target", ">= 0", c.strain_target);
+}
+
+// [integration]: dt (seconds or auto, with what auto needs), dt_prepare, dt_safety, dt_max.
+void validate_integration(Config& c) {
   c.dt_auto = c.dt_text == "auto";
   if (c.dt_auto) {
     require(c.dt_prepare > 0, "integration.dt_prepare", "> 0 s when integration.dt = auto (the preparation keeps a fixed dt)",
@@ -438,6 +364,11 @@ void validate(Config& c) {
   require(c.dt_safety > 0 && c.dt_safety < 1, "integration.dt_safety", "in (0, 1)", c.dt_safety);
   require(c.dt_max >= 0, "integration.dt_max", ">= 0 s (0: the single-contact limit at the overlap bound)", c.dt_max);
   require(c.sample_strain >= 0, "output.sample_strain", ">= 0", c.sample_strain);
+}
+
+// [neighbour], [limits], [output] (no output over another or over the start file), [run],
+// [start] and scene.phi_convention.
+void validate_outputs_and_run(Config& c) {
   require(c.skin > 0, "neighbour.skin", "> 0 m", c.skin);
   require(c.max_overlap_ratio > 0 && c.max_overlap_ratio < 1, "limits.max_overlap_ratio", "in (0, 1)", c.max_overlap_ratio);
   if (c.monitor_every < 1) bad("limits.monitor_every", ">= 1 steps", std::to_string(c.monitor_every));
@@ -465,33 +396,49 @@ void validate(Config& c) {
   if (c.start_units != "si" && c.start_units != "cgs") bad("start.units", "si or cgs", "'" + c.start_units + "'");
   if (c.phi_convention != "paper" && c.phi_convention != "mobile")
     bad("scene.phi_convention", "paper or mobile", "'" + c.phi_convention + "'");
-  if (c.start_file.empty()) {
-    const double area = c.box_x * c.box_y;
-    const double v_mobile = mobile_volume(c);
-    const double v_wall = wall_volume_inside(c);
-    c.z0 = c.phi_convention == "paper" ? (v_mobile + v_wall) / (area * c.phi) : v_mobile / (area * c.phi);
-    const double z_min = 2.0 * c.d;  // room for at least one large sphere between the wall planes
-    if (c.z0 < z_min)
-      bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
-    c.phi_mobile = v_mobile / (area * c.z0);
-    c.phi_paper = (v_mobile + v_wall) / (area * c.z0);
-    // The placement box (Z0 phi_mobile / phi_init) must be taller than Z0, or "compression"
-    // would pull the top wall outward.
-    if (!(c.phi_init < c.phi_mobile))
-      bad("protocol.phi_init", "below the mobile spheres' packing fraction at Z0 (" + num(c.phi_mobile) +
-          " for scene.phi = " + num(c.phi) + ")", num(c.phi_init));
-    c.shear_rate = c.wall_speed / c.z0;
-    // A stage longer than 2^62 steps cannot be counted (and would never end): refuse it.
-    const double shear_steps = c.strain_target * c.z0 / (c.wall_speed * c.dt);
-    if (!c.dt_auto && !(shear_steps < 4.6e18))
-      bad("integration.dt", "large enough for the shear stage to have fewer than 4.6e18 steps",
-          num(c.dt) + " s, which gives " + num(shear_steps) + " steps");
-    const double relax_steps = c.relax_time / c.dt_prepare;
-    if (!(relax_steps < 4.6e18))
-      bad("integration.dt_prepare", "large enough for protocol.relax_time to be fewer than 4.6e18 steps",
-          num(c.dt_prepare) + " s, which gives " + num(relax_steps) + " steps");
+}
+
+// A generated scene's Z0 from phi in its convention, both phi conventions, the shear rate, and
+// the refusals that need them (Z0 too small, phi_init not below phi_mobile, step counts past
+// 4.6e18).
+void derive_generated_geometry(Config& c) {
+  const double area = c.box_x * c.box_y;
+  const double v_mobile = mobile_volume(c);
+  const double v_wall = wall_volume_inside(c);
+  c.z0 = c.phi_convention == "paper" ? (v_mobile + v_wall) / (area * c.phi) : v_mobile / (area * c.phi);
+  const double z_min = 2.0 * c.d;  // room for at least one large sphere between the wall planes
+  if (c.z0 < z_min)
+    bad("scene.phi", "small enough that Z0 >= 2 d = " + num(z_min) + " m", num(c.phi) + ", which gives Z0 = " + num(c.z0) + " m");
+  c.phi_mobile = v_mobile / (area * c.z0);
+  c.phi_paper = (v_mobile + v_wall) / (area * c.z0);
+  // The placement box (Z0 phi_mobile / phi_init) must be taller than Z0, or "compression"
+  // would pull the top wall outward.
+  if (!(c.phi_init < c.phi_mobile))
+    bad("protocol.phi_init", "below the mobile spheres' packing fraction at Z0 (" + num(c.phi_mobile) +
+        " for scene.phi = " + num(c.phi) + ")", num(c.phi_init));
+  c.shear_rate = c.wall_speed / c.z0;
+  // A stage longer than 2^62 steps cannot be counted (and would never end): refuse it.
+  const double shear_steps = c.strain_target * c.z0 / (c.wall_speed * c.dt);
+  if (!c.dt_auto && !(shear_steps < 4.6e18))
+    bad("integration.dt", "large enough for the shear stage to have fewer than 4.6e18 steps",
+        num(c.dt) + " s, which gives " + num(shear_steps) + " steps");
+  const double relax_steps = c.relax_time / c.dt_prepare;
+  if (!(relax_steps < 4.6e18))
+    bad("integration.dt_prepare", "large enough for protocol.relax_time to be fewer than 4.6e18 steps",
+        num(c.dt_prepare) + " s, which gives " + num(relax_steps) + " steps");
+}
+
+}  // namespace
+
+void validate(Config& c) {
+  validate_scene_and_contact(c);
+  validate_protocol(c);
+  validate_integration(c);
+  validate_outputs_and_run(c);
+  if (c.start_file.empty()) {  // a start file's Z0 and Vc come with the scene (scene_from_file)
+    derive_generated_geometry(c);
+    derive_v_c(c);
   }
-  if (c.start_file.empty()) derive_v_c(c);  // a start file's Z0 comes with the scene (scene_from_file)
 }
 
 void derive_v_c(Config& c) {
