@@ -21,6 +21,32 @@ set(SHEARSIM_ARCH "" CACHE STRING "-march value for the build (empty: the compil
 if(SHEARSIM_ARCH)
   add_compile_options(-march=${SHEARSIM_ARCH})
 endif()
+# Sanitizer build (ASan + UBSan) for the test suite (README "Sanitizer build and fuzzing"): -O1
+# for speed with readable stack traces, without -DNDEBUG so that Eigen's own assertions check
+# too; any UB report stops the process, so that the test fails on it.
+option(SHEARSIM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer at -O1" OFF)
+if(SHEARSIM_SANITIZE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1")
+  set(CMAKE_C_FLAGS_RELEASE "-O1")
+  set(SHEARSIM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+  add_compile_options(${SHEARSIM_SANITIZE_FLAGS})
+  add_link_options(${SHEARSIM_SANITIZE_FLAGS})
+endif()
+# libFuzzer targets (fuzz/README.md), clang only. Everything compiled in such a build carries
+# the fuzzer's coverage instrumentation and ASan + UBSan, so that the libraries the targets
+# call are explored and checked too; only the fuzz_* targets are meant to be built there.
+option(SHEARSIM_FUZZ "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(SHEARSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SHEARSIM_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g")
+  set(CMAKE_C_FLAGS_RELEASE "-O1 -g")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 find_package(Threads REQUIRED)
 
 # A missing dependency stops configuration naming the Debian package that provides it.
@@ -63,6 +89,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/quakes/CMakeLists.txt)
   add_subdirectory(quakes)
 endif()
 add_subdirectory(bench)
+if(SHEARSIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

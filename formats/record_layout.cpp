@@ -263,12 +263,18 @@ OpenRecord open_record(const std::string& path) {
   r.snap_step = r.ds[kDsSnapStep].read_rows<std::int64_t>(0, nf);
   r.contact_offset = r.ds[kDsContactOffset].read_rows<std::int64_t>(0, nf);
   r.contact_count = r.ds[kDsContactCount].read_rows<std::int64_t>(0, nf);
+  // Each count is bounded by the rows left, so the running sum stays <= the flushed count and
+  // cannot overflow (counts near INT64_MAX did: undefined behaviour, found by review of the
+  // fuzz/fuzz_record edits).
+  const auto total = static_cast<std::int64_t>(r.counts.contacts);
   std::int64_t expect = 0;
   for (hsize_t k = 0; k < nf; ++k) {
-    if (r.contact_offset[k] != expect || r.contact_count[k] < 0)
+    if (r.contact_offset[k] != expect || r.contact_count[k] < 0 || r.contact_count[k] > total - expect)
       r.ds[kDsContactOffset].fail("snapshot " + std::to_string(k) + ": offset " + std::to_string(r.contact_offset[k]) +
                                   " and count " + std::to_string(r.contact_count[k]) + ", expected offset " +
-                                  std::to_string(expect) + " and a count >= 0");
+                                  std::to_string(expect) + " and a count in [0, " + std::to_string(total - expect) +
+                                  "] (" + kRecordDatasets[kDsFlushedCounts].path + " says " +
+                                  std::to_string(total) + " contact rows)");
     expect += r.contact_count[k];
   }
   if (static_cast<hsize_t>(expect) != r.counts.contacts)

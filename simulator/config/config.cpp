@@ -1,5 +1,6 @@
 #include "simulator/config/config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -156,9 +157,7 @@ std::string resolved_text(std::vector<OptionSpec>& table) {
   return s.str();
 }
 
-void rethrow_po(const std::exception& e) {
-  throw std::invalid_argument(std::string("bad option: ") + e.what());
-}
+void rethrow_po(const std::exception& e) { throw std::invalid_argument("bad option: " + po_message(e)); }
 
 // Sl has a default (so that the defaults are a valid scene) and wins over v_c when both are set;
 // a v_c that the user gave while leaving Sl at its default is what the user meant.

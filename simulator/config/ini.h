@@ -2,6 +2,7 @@
 // line by line so that every refusal names its source and line.
 #pragma once
 
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ std::vector<IniEntry> read_ini(const std::string& text, const std::string& sourc
 // unknown key is refused with a hint when it is a known key without its section.
 void store_ini(const std::vector<IniEntry>& entries, const boost::program_options::options_description& desc,
                boost::program_options::variables_map& vm, const std::string& source);
+// The message of a Boost.Program_options error, safe from its placeholder loop (a value or key
+// holding "%value%" made Boost's what() run forever).
+std::string po_message(const std::exception& e);
 // The text of a --config file; refuses (naming --config and the path) one that cannot be
 // opened or read, or is a directory.
 std::string read_config_file(const std::string& path);

@@ -105,14 +105,20 @@ struct ThreadPlan {
   void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
 };
 
+// The x y z components of a vector of Vec3 as one flat array (Vec3 holds exactly three
+// doubles). Not v.data()->data(): for an empty vector (no history kept yet, no pairs) that is
+// a member call through a null pointer, undefined behaviour that UBSan reports.
+inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
+inline double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
+
 // The pair pass over pairs [k0, k1). dt_history: dt in a step, 0 for the set-up evaluation.
 // The new histories go to pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
 template <bool kTally, bool kPowerOne, class Law>
 __attribute__((always_inline)) inline void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
                std::size_t k1) {
-  const double* __restrict x = p.x.data()->data();
-  const double* __restrict v = p.v.data()->data();
-  const double* __restrict w = p.w.data()->data();
+  const double* __restrict x = flat(p.x);
+  const double* __restrict v = flat(p.v);
+  const double* __restrict w = flat(p.w);
   const std::uint32_t* __restrict pi = pt.i.data();
   const std::uint32_t* __restrict pj = pt.j.data();
   const std::int32_t* __restrict cx = pt.cx.data();
@@ -123,8 +129,8 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   const double* __restrict radius = p.radius.data();
   // Histories are read from the list and written to pt.xi_next (the caller swaps the two):
   // reading and writing the same interleaved array would keep GCC from vectorising.
-  const double* __restrict xi = Law::has_history ? list.m_xi.data()->data() : nullptr;
-  double* __restrict xi_out = Law::has_history ? pt.xi_next.data()->data() : nullptr;
+  const double* __restrict xi = Law::has_history ? flat(list.m_xi) : nullptr;
+  double* __restrict xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
   double* __restrict rec = pt.records();
   double* __restrict o_sq = pt.row(PairTable::kSqrtDr);
   double* __restrict o_ratio = pt.row(PairTable::kRatio);

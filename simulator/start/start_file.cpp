@@ -404,7 +404,9 @@ StartConfig read_lammps_data(const std::string& path, UnitSystem units) {
                                  "; expected '# sphere' or none (this reader handles atom_style "
                                  "sphere)");
       }
-      c.id.reserve(n);
+      // At most one atom per line: a header count far beyond the file (1e12 atoms) must end in
+      // the "section ends at end of file" refusal, not in a reservation of terabytes.
+      c.id.reserve(std::min(n, lines.size()));
       read_section("Atoms", n, atoms_origin,
                    [&](const DataLine& al, const std::vector<std::string_view>& t) {
         if (t.size() != 7 && t.size() != 10) {
@@ -441,8 +443,21 @@ StartConfig read_lammps_data(const std::string& path, UnitSystem units) {
           static const char* const flag[3] = {"image flag ix", "image flag iy", "image flag iz"};
           for (int k = 0; k < 3; ++k) {
             const std::int64_t img = parse_int(path, al.number, t[7 + k], flag[k]);
-            x[k] += static_cast<double>(img) * span[k];
+            // Flag 0 leaves x alone even where the span overflows (0 * inf would be NaN).
+            if (img != 0) x[k] += static_cast<double>(img) * span[k];
+            if (!std::isfinite(x[k])) {
+              fail(path, al.number, std::string(flag[k]) + " " + std::to_string(img) +
+                                        " unwraps the position past the range of doubles; "
+                                        "expected a finite unwrapped position");
+            }
           }
+        }
+        const double diameter_si = length_to_si(diameter, cgs);
+        const double density_si = density_to_si(density, cgs);
+        if (!(diameter_si > 0.0) || !std::isfinite(density_si)) {
+          fail(path, al.number, "diameter " + std::string(t[2]) + " and density " + std::string(t[3]) +
+                                    " leave the range of doubles in SI units; expected a diameter > 0 "
+                                    "and a finite density after conversion");
         }
         const auto [it, fresh] = index_of.emplace(id, c.id.size());
         if (!fresh) {
@@ -453,8 +468,8 @@ StartConfig read_lammps_data(const std::string& path, UnitSystem units) {
         atom_line.push_back(al.number);
         c.id.push_back(id);
         c.type.push_back(static_cast<std::int32_t>(type));
-        c.diameter.push_back(length_to_si(diameter, cgs));
-        c.density.push_back(density_to_si(density, cgs));
+        c.diameter.push_back(diameter_si);
+        c.density.push_back(density_si);
         for (int k = 0; k < 3; ++k) c.position.push_back(length_to_si(x[k], cgs));
       });
     } else if (name == "Velocities") {
@@ -657,6 +672,9 @@ std::vector<double> parse_reals(const std::string& path, std::size_t line, const
   return out;
 }
 
+// Most columns an atom line of Properties may have (a million: far beyond any real file).
+constexpr std::size_t k_max_columns = 1000000;
+
 struct Column {
   std::string name;
   char type;        // S, R, I or L
@@ -740,6 +758,12 @@ StartConfig read_extxyz(const std::string& path) {
     // Box edges in file units first, then one conversion each, as for LAMMPS files.
     c.lo[a] = length_to_si(origin[a], cgs);
     c.hi[a] = length_to_si(origin[a] + cell[4 * a], cgs);
+    // An edge lost in the rounding of a far origin (1e20 + 1) or one that overflows it.
+    if (!std::isfinite(c.hi[a]) || !(c.lo[a] < c.hi[a])) {
+      fail(path, 2, "Origin=\"" + (get("origin") ? *get("origin") : std::string("0 0 0")) + "\" and Lattice edge " +
+                        std::to_string(a + 1) + " " + fmt17(cell[4 * a]) + " give the box bounds " +
+                        fmt17(c.lo[a]) + " " + fmt17(c.hi[a]) + "; expected finite bounds with lo < hi");
+    }
   }
 
   // Properties=name:type:width:...; the extxyz default is species:S:1:pos:R:3.
@@ -762,6 +786,12 @@ StartConfig read_extxyz(const std::string& path) {
       if (!known_type || !w || *w < 1) {
         fail(path, 2, "Properties entry " + parts[k] + ":" + parts[k + 1] + ":" + parts[k + 2] +
                           "; expected name:T:n with T one of S, R, I, L and n >= 1");
+      }
+      // No atom line can hold that many tokens; the bound also keeps the sum of the widths
+      // from wrapping around (which made column indices point past the line).
+      if (static_cast<std::uint64_t>(*w) > k_max_columns - first) {
+        fail(path, 2, "Properties=" + props + " declares more than " + std::to_string(k_max_columns) +
+                          " columns; expected a width an atom line can hold");
       }
       cols.push_back({parts[k], parts[k + 1][0], static_cast<std::size_t>(*w), first});
       first += static_cast<std::size_t>(*w);
@@ -837,6 +867,11 @@ StartConfig read_extxyz(const std::string& path) {
     }
     // Doubling is exact, so radius files round-trip bit for bit.
     c.diameter[i] = length_to_si(radius_col ? 2.0 * size : size, cgs);
+    if (!std::isfinite(c.diameter[i]) || !(c.diameter[i] > 0.0)) {
+      fail(path, ln, (radius_col ? "radius " : "diameter ") + fmt17(size) +
+                         " leaves the range of doubles as a diameter in SI units; expected a "
+                         "finite diameter > 0 after conversion");
+    }
     if (id_col) {
       c.id[i] = parse_int(path, ln, t[id_col->first], "id");
       const auto [it, fresh] = line_of_id.emplace(c.id[i], ln);
@@ -871,6 +906,12 @@ StartConfig read_extxyz(const std::string& path) {
       if (!(m > 0.0)) fail(path, ln, "mass " + fmt17(m) + "; expected > 0");
       const double d = c.diameter[i];
       c.density[i] = mass_to_si(m, cgs) / (std::numbers::pi / 6.0 * d * d * d);
+    }
+    if (!std::isfinite(c.density[i]) || ((density_col || mass_col) && !(c.density[i] > 0.0))) {
+      fail(path, ln, std::string(density_col ? "density " : "mass ") +
+                         std::string(t[(density_col ? density_col : mass_col)->first]) +
+                         " gives the density " + fmt17(c.density[i]) +
+                         " kg/m^3 in SI units; expected a finite density > 0");
     }
   }
   // What follows the frame must be nothing or the next frame's count: anything else means

@@ -14,5 +14,6 @@ add_test(NAME bad_inputs_records COMMAND sh -c
      --output.checkpoint=ckpt.h5 --output.snapshot_every=0 --output.progress_seconds=0 && \
    '$<TARGET_FILE:shearsim>' --config '${TINY}' --protocol.strain_target=0 --output.file=unsheared.h5 \
      --output.checkpoint=unsheared.ckpt.h5 --output.progress_seconds=0 && touch done")
-set_tests_properties(bad_inputs_records PROPERTIES FIXTURES_SETUP bad_inputs TIMEOUT 300)
-gtest_discover_tests(test_bad_inputs DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED bad_inputs)
+# long (as the catalogue that reads it): its strain-0.5 run outlasts the timeout under ASan + UBSan
+set_tests_properties(bad_inputs_records PROPERTIES FIXTURES_SETUP bad_inputs TIMEOUT 300 LABELS long)
+gtest_discover_tests(test_bad_inputs DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED bad_inputs LABELS long)

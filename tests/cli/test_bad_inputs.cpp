@@ -108,6 +108,9 @@ const std::vector<Case>& cases() {
       {"config_broken_section", "shearsim", {"--config", "badsection.ini"}, 2, "badsection.ini line 1"},
       {"config_bad_value", "shearsim", {"--config", "badvalue.ini"}, 2, "badvalue.ini line 2"},
       {"config_unknown_key", "shearsim", {"--config", "unknown.ini"}, 2, "unknown option 'contact.foo'"},
+      // found by fuzz/fuzz_ini in the INI reader: Boost's message for this value never finished
+      {"config_value_with_a_message_placeholder", "shearsim", {"--config", "placeholder.ini"}, 2,
+       "placeholder.ini line 2"},
       {"unknown_option", "shearsim", {"--config", "tiny.ini", "--contact.foo=1"}, 2, "contact.foo"},
       // shearsim: values out of range
       {"phi_too_high", "shearsim", {"--config", "tiny.ini", "--scene.phi=1.2"}, 2, "scene.phi"},
@@ -217,6 +220,7 @@ class BadInputs : public ::testing::TestWithParam<Case> {
     spit(in / "badsection.ini", "[contact\nmodel = ch\n");
     spit(in / "badvalue.ini", "[contact]\nmu0 = abc\n");
     spit(in / "unknown.ini", "[contact]\nfoo = 1\n");
+    spit(in / "placeholder.ini", "[scene]\nphi = %value%'\n");
     fs::create_directories(in / "folder.ini");
     spit(in / "text.h5", "this is not an HDF5 file\n");
     spit(in / "outside.data", lammps_data("5 1 0.009 1000 0.01 0.005 0.5\n", 1));

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "formats/checkpoint.h"
 #include "formats/h5.h"
@@ -372,6 +373,38 @@ TEST(Record, DamagedFilesRefused) {
   std::ofstream(text) << "not an HDF5 file\n";
   expect_format_error([&] { RecordReader r(text); }, {"text.h5", "cannot open as an HDF5 file"});
   expect_format_error([&] { RecordReader r(dir.file("missing.h5")); }, {"missing.h5", "No such file"});
+}
+
+// Found while writing fuzz/fuzz_record (fuzz/README.md): contact counts near INT64_MAX made
+// the reader's running sum of the counts overflow (undefined behaviour) instead of being
+// refused; a count past the flushed contact rows is refused naming the snapshot.
+TEST(Record, ContactCountsPastTheFlushedRowsRefused) {
+  TempDir dir;
+  const std::string path = dir.file("run.h5");
+  write_straight(path, 300);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    for (const auto& [name, row, value] : std::vector<std::tuple<const char*, std::size_t, std::int64_t>>{
+             {"/contacts/count", 0, std::numeric_limits<std::int64_t>::max()},
+             {"/contacts/offset", 1, std::numeric_limits<std::int64_t>::max()},
+             {"/contacts/count", 1, 1}}) {
+      const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+      ASSERT_GE(d, 0);
+      const hid_t space = H5Dget_space(d);
+      std::vector<std::int64_t> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+      ASSERT_GT(v.size(), row);
+      ASSERT_GE(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+      v[row] = value;
+      ASSERT_GE(H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+      H5Sclose(space);
+      H5Dclose(d);
+    }
+    H5Fclose(f);
+  }
+  expect_format_error([&] { RecordReader r(path); },
+                      {"run.h5", "/contacts/offset", "snapshot 0: offset 0 and count 9223372036854775807",
+                       "expected offset 0 and a count in [0, "});
 }
 
 // A child process writes and flushes, goes on writing without flushing and is killed.

@@ -19,7 +19,8 @@ gtest_discover_tests(test_quakes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_test(NAME quakes_tiny_record
   COMMAND $<TARGET_FILE:shearsim> --config ${CMAKE_SOURCE_DIR}/simulator/scenes/tiny.ini
           --output.file=${TINY_FOR_QUAKES} --protocol.strain_target=0.5)
-set_tests_properties(quakes_tiny_record PROPERTIES FIXTURES_SETUP quakes_tiny TIMEOUT 300)
+# long (as the tests that read it): a sanitizer build takes longer than the timeout for it.
+set_tests_properties(quakes_tiny_record PROPERTIES FIXTURES_SETUP quakes_tiny TIMEOUT 300 LABELS long)
 
 add_executable(test_quakes_real test_real.cpp test_export_real.cpp)
 target_include_directories(test_quakes_real PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -28,4 +29,4 @@ target_compile_definitions(test_quakes_real PRIVATE QUAKES_BIN="$<TARGET_FILE:qu
   TINY_RECORD="${TINY_FOR_QUAKES}")
 add_dependencies(test_quakes_real quakes shearsim)
 gtest_discover_tests(test_quakes_real DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED quakes_tiny TIMEOUT 300)
+  PROPERTIES FIXTURES_REQUIRED quakes_tiny TIMEOUT 300 LABELS long)

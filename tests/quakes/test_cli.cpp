@@ -264,6 +264,9 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
   // Arguments (2).
   check("summary --json --detect.threshold=-1 -o " + out + " " + good, 2, "detect.threshold must be > 0 (got -1)");
   check("summary --bogus " + good, 2, "unrecognised option '--bogus'");
+  // option text holding a placeholder of Boost's messages: refused, not a hang (fuzz/README.md)
+  check("summary --x%canonical_option%=1 " + good, 2, "unrecognised option '--x%canonical_option%");
+  check("detect --detect.threshold=%value% " + good, 2, "'%value%'");
   check("spectrum --detect.threshold=4 " + good, 2, "unrecognised option");  // not a spectrum option
   check("quake " + good, 2, "unknown command 'quake'");
   check("summary --json", 2, "no input record given");

@@ -7,23 +7,34 @@ gtest_discover_tests(test_start_file)
 
 # Contact laws, engine, whole runs of the tiny scene, the observables against hand computation,
 # and the production force kernel against the reference kernel and across thread counts.
+# Label "long": many whole runs each, a minute or more apiece under ASan + UBSan (about 25
+# minutes together); the sanitizer run (README) leaves them out with -LE long. The engine,
+# recorder and resume paths they use stay covered there by test_dry_run's whole runs and the
+# LAMMPS parity runs.
+set(LONG_RUN_TESTS test_run test_extreme test_kernel test_auto_dt test_laws)
 foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt test_laws)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
-  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(props TIMEOUT 900)
+  if(t IN_LIST LONG_RUN_TESTS)
+    list(APPEND props LABELS long)
+  endif()
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endforeach()
 
 # A real crash (SIGKILL inside the shear stage) and resume, against an uninterrupted run.
 add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
-set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300)
+# long: three runs of strain 0.3, past its 300 s timeout in a sanitizer build.
+set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300 LABELS long)
 
 # A full disk under a checkpoint, a record and a catalog: exit code 3, one-line message, no
 # signal, nothing half-written left, and a resume once there is space again (a tmpfs; skipped
 # where none can be mounted).
 add_test(NAME DiskFull.CheckpointRecordAndCatalogStopCleanlyAndResume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
-set_tests_properties(DiskFull.CheckpointRecordAndCatalogStopCleanlyAndResume PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(DiskFull.CheckpointRecordAndCatalogStopCleanlyAndResume PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                     LABELS long)
 
 # shearsim --dry-run (run as a process too), old checkpoints' phi convention, and the
 # end-of-run quasi-static counters.

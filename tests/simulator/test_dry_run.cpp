@@ -245,6 +245,26 @@ TEST(DryRun, ThreadAndWaitOptionsOutsideTheirRangeAreRefusedNamingThem) {
   EXPECT_NO_THROW(cli_of({"--config", kPaper, "--run.threads=32", "--run.spin_us=0"}));
 }
 
+// Found by fuzz/fuzz_ini: Boost.Program_options' message for a value or key that holds one of
+// its own placeholders (%value%, %canonical_option%) never finished; now it is refused like
+// any bad value, naming what was given.
+TEST(DryRun, OptionTextHoldingAMessagePlaceholderIsRefusedNotAHang) {
+  for (const auto& [arg, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"--scene.phi=%value%", "'%value%'"},
+           {"--scene.x%canonical_option%=1", "scene.x%canonical_option%"},
+           {"--run.threads=%option%", "'%option%'"}}) {
+    try {
+      cli_of({"--config", kPaper, arg});
+      FAIL() << arg << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(shown), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(sim::parse_ini_text("[scene]\nphi = %value%\n", {}, nullptr), std::invalid_argument);
+  EXPECT_THROW(sim::parse_ini_text("[co%canonical_option%k_n = 1\n", {}, nullptr), std::invalid_argument);
+  EXPECT_THROW(sim::parse_ini_text("", {"scene.n_small=%value%"}, nullptr), std::invalid_argument);
+}
+
 // ---------------------------------------------------------------------------------------
 // checkpoints without scene.phi_convention
 

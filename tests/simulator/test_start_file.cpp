@@ -492,6 +492,16 @@ INSTANTIATE_TEST_SUITE_P(
                 {":11:", "atom type 2", "expected 1..1"}},
         BadData{"bonds_section", [](auto& l) { l[12] = "Bonds"; },
                 {":13:", "'Bonds'", "expected Atoms, Velocities"}},
+        // Found by fuzz/fuzz_lammps_data (fuzz/README.md): a count far beyond the file
+        // reserved terabytes; image flags or a span past the range of doubles gave inf or NaN.
+        BadData{"huge_atom_count", [](auto& l) { l[2] = "1000000000000 atoms"; },
+                {":14:", "Atoms section has 2 lines", "expected 1000000000000"}},
+        BadData{"unwrap_overflow",
+                [](auto& l) {
+                  l[4] = "-1e308 1e308 xlo xhi";
+                  l[11] = "2 1 0.1 1000 0.2 0.2 0.2 1 0 0";
+                },
+                {":12:", "image flag ix 1 unwraps the position past the range of doubles"}},
         BadData{"velocities_first",
                 [](auto& l) {
                   std::vector<std::string> v(l.begin() + 13, l.end());
@@ -500,6 +510,25 @@ INSTANTIATE_TEST_SUITE_P(
                 },
                 {":9:", "Velocities section before the Atoms section"}}),
     [](const ::testing::TestParamInfo<BadData>& info) { return std::string(info.param.name); });
+
+// Found by fuzz/fuzz_lammps_data: values that are fine in cgs but not as SI doubles.
+TEST(LammpsData, CgsValuesOutsideTheRangeOfDoublesInSiAreRefused) {
+  TempDir dir;
+  for (const auto& [atom, what] : std::vector<std::pair<std::string, std::string>>{
+           {"1 1 0.1 1e306 0.5 0.5 0.5", "density 1e306"}, {"1 1 1e-323 1000 0.5 0.5 0.5", "diameter 1e-323"}}) {
+    const std::string path = dir.file("cgs.data");
+    write_text(path, "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n" + atom + "\n");
+    EXPECT_NO_THROW(sim::read_lammps_data(path, UnitSystem::si));
+    try {
+      sim::read_lammps_data(path, UnitSystem::cgs);
+      FAIL() << atom << " accepted in cgs";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(":11:"));
+      EXPECT_THAT(e.what(), HasSubstr(what));
+      EXPECT_THAT(e.what(), HasSubstr("leave the range of doubles in SI units"));
+    }
+  }
+}
 
 TEST(LammpsData, UnreadableFileRefused) {
   const std::string path = "/nonexistent-dir/none.data";
@@ -561,6 +590,25 @@ INSTANTIATE_TEST_SUITE_P(
         BadData{"zero_radius", [](auto& l) { l[2] = "A 0 0 0 0"; }, {":3:", "radius 0"}},
         BadData{"species_not_in_table", [](auto& l) { l[1] += " species_types=\"A:1\""; },
                 {":4:", "'B'", "species_types"}},
+        // Found by fuzz/fuzz_extxyz (fuzz/README.md): values whose SI form is not finite, and
+        // column widths whose sum wrapped around.
+        BadData{"far_origin", [](auto& l) { l[1] += " Origin=\"1e20 0 0\""; },
+                {":2:", "Lattice edge 1 1", "expected finite bounds with lo < hi"}},
+        BadData{"huge_radius", [](auto& l) { l[2] = "A 0 0 0 1e308"; },
+                {":3:", "radius 1e+308 leaves the range of doubles"}},
+        BadData{"mass_of_a_vanishing_sphere",
+                [](auto& l) {
+                  l[1] = "Lattice=\"1 0 0 0 1 0 0 0 1\" Properties=species:S:1:pos:R:3:radius:R:1:mass:R:1";
+                  l[2] = "A 0 0 0 1e-200 1";
+                  l[3] = "B 0.5 0.5 0.5 0.1 1";
+                },
+                {":3:", "mass 1 gives the density inf", "expected a finite density > 0"}},
+        BadData{"column_widths_wrap",
+                [](auto& l) {
+                  l[1] = "Lattice=\"1 0 0 0 1 0 0 0 1\" Properties=a:R:9223372036854775807:"
+                         "b:R:9223372036854775807:species:S:1:pos:R:3:radius:R:1";
+                },
+                {":2:", "more than 1000000 columns"}},
         BadData{"wrong_pos_width",
                 [](auto& l) { l[1] = "Lattice=\"1 0 0 0 1 0 0 0 1\" "
                                      "Properties=species:S:1:pos:R:2:radius:R:1"; },
