@@ -44,16 +44,11 @@ struct RecordHeader {
   double box_x = 0, box_y = 0;      // periodic spans X0, Y0 (m)
 };
 
-// One full snapshot: particles (all spheres, unwrapped positions) and the contact list.
-// Arrays of 3-vectors are flat, row-major (x0 y0 z0 x1 ...).
-struct Snapshot {
-  std::int64_t step = 0;
-  double time = 0;    // s
-  double strain = 0;  // 1
-  std::vector<double> position;  // N*3, m, unwrapped
-  std::vector<double> velocity;  // N*3, m/s
-  std::vector<double> spin;      // N*3, rad/s (angular velocity)
-  // contacts, M of them; i < j index into the particle arrays
+// The contacts of one snapshot, a row per touching pair, in the order of the /contacts
+// datasets: the in-memory form of those datasets. The simulator's contact sink is this type,
+// so a field is declared here once and the sink, the snapshot, the writer and the reader all
+// go through for_each_contact_field. i < j index into the particle arrays.
+struct ContactRows {
   std::vector<std::int64_t> ci, cj;
   std::vector<double> delta;     // M, m
   std::vector<double> f_n;       // M, N, signed normal force magnitude on i along n (>0 repulsive)
@@ -61,7 +56,59 @@ struct Snapshot {
   std::vector<double> xi;        // M*3, m, tangential spring (history)
   std::vector<double> e_n;       // M, J
   std::vector<std::uint8_t> sliding;  // M, 1 if the Coulomb cap was active
+
+  std::size_t size() const { return ci.size(); }
+  void clear();
+  // One row; f_t and xi point to 3 values each.
+  void add(std::int64_t i, std::int64_t j, double delta_, double f_n_, const double* f_t_, const double* xi_,
+           double e_n_, bool sliding_) {
+    ci.push_back(i);
+    cj.push_back(j);
+    delta.push_back(delta_);
+    f_n.push_back(f_n_);
+    f_t.insert(f_t.end(), f_t_, f_t_ + 3);
+    xi.insert(xi.end(), xi_, xi_ + 3);
+    e_n.push_back(e_n_);
+    sliding.push_back(sliding_ ? 1 : 0);
+  }
 };
+
+// Calls f(dataset, name, field) for each ContactRows field: its kRecordDatasets entry (Shape::kC3
+// for 3 values a row), its member name, the vector. Rows is ContactRows or const ContactRows.
+template <class Rows, class F>
+void for_each_contact_field(Rows& r, F&& f) {
+  f(kDsContactI, "ci", r.ci);
+  f(kDsContactJ, "cj", r.cj);
+  f(kDsContactDelta, "delta", r.delta);
+  f(kDsContactFN, "f_n", r.f_n);
+  f(kDsContactFT, "f_t", r.f_t);
+  f(kDsContactXi, "xi", r.xi);
+  f(kDsContactEN, "e_n", r.e_n);
+  f(kDsContactSliding, "sliding", r.sliding);
+}
+
+inline void ContactRows::clear() {
+  for_each_contact_field(*this, [](RecordDataset, const char*, auto& v) { v.clear(); });
+}
+
+// One full snapshot: particles (all spheres, unwrapped positions) and the contact list.
+// Arrays of 3-vectors are flat, row-major (x0 y0 z0 x1 ...).
+struct Snapshot : ContactRows {
+  std::int64_t step = 0;
+  double time = 0;    // s
+  double strain = 0;  // 1
+  std::vector<double> position;  // N*3, m, unwrapped
+  std::vector<double> velocity;  // N*3, m/s
+  std::vector<double> spin;      // N*3, rad/s (angular velocity)
+};
+
+// Calls f(dataset, name, field) for the per-particle arrays of a snapshot (each 3 N values).
+template <class Snap, class F>
+void for_each_particle_field(Snap& s, F&& f) {
+  f(kDsPosition, "position", s.position);
+  f(kDsVelocity, "velocity", s.velocity);
+  f(kDsAngularVelocity, "spin", s.spin);
+}
 
 class RecordWriter {
  public:

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <type_traits>
 #include <utility>
 
 #include "formats/h5.h"
@@ -73,18 +74,13 @@ Snapshot RecordReader::snapshot(std::size_t k) const {
   s.step = r.snap_step[k];
   s.time = r.ds[kDsSnapTime].read_rows<double>(k, 1)[0];
   s.strain = r.ds[kDsSnapStrain].read_rows<double>(k, 1)[0];
-  s.position = r.ds[kDsPosition].read_rows<double>(k, 1);
-  s.velocity = r.ds[kDsVelocity].read_rows<double>(k, 1);
-  s.spin = r.ds[kDsAngularVelocity].read_rows<double>(k, 1);
+  for_each_particle_field(s, [&](RecordDataset d, const char*, auto& v) {
+    v = r.ds[d].read_rows<typename std::decay_t<decltype(v)>::value_type>(k, 1);
+  });
   const hsize_t first = static_cast<hsize_t>(r.contact_offset[k]), m = static_cast<hsize_t>(r.contact_count[k]);
-  s.ci = r.ds[kDsContactI].read_rows<std::int64_t>(first, m);
-  s.cj = r.ds[kDsContactJ].read_rows<std::int64_t>(first, m);
-  s.delta = r.ds[kDsContactDelta].read_rows<double>(first, m);
-  s.f_n = r.ds[kDsContactFN].read_rows<double>(first, m);
-  s.f_t = r.ds[kDsContactFT].read_rows<double>(first, m);
-  s.xi = r.ds[kDsContactXi].read_rows<double>(first, m);
-  s.e_n = r.ds[kDsContactEN].read_rows<double>(first, m);
-  s.sliding = r.ds[kDsContactSliding].read_rows<std::uint8_t>(first, m);
+  for_each_contact_field(s, [&](RecordDataset d, const char*, auto& v) {
+    v = r.ds[d].read_rows<typename std::decay_t<decltype(v)>::value_type>(first, m);
+  });
   return s;
 }
 

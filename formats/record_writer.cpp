@@ -215,16 +215,13 @@ void RecordWriter::append_snapshot(const Snapshot& s) {
     if (got != want)
       bad(std::string(name) + " has " + std::to_string(got) + " values, expected " + std::to_string(want) + " (" + of + ")");
   };
-  need("position", s.position.size(), 3 * n, "3 N");
-  need("velocity", s.velocity.size(), 3 * n, "3 N");
-  need("spin", s.spin.size(), 3 * n, "3 N");
-  need("cj", s.cj.size(), m, "M = size of ci");
-  need("delta", s.delta.size(), m, "M = size of ci");
-  need("f_n", s.f_n.size(), m, "M = size of ci");
-  need("e_n", s.e_n.size(), m, "M = size of ci");
-  need("sliding", s.sliding.size(), m, "M = size of ci");
-  need("f_t", s.f_t.size(), 3 * m, "3 M");
-  need("xi", s.xi.size(), 3 * m, "3 M");
+  for_each_particle_field(s, [&](RecordDataset, const char* name, const auto& v) { need(name, v.size(), 3 * n, "3 N"); });
+  for_each_contact_field(s, [&](RecordDataset d, const char* name, const auto& v) {
+    if (kRecordDatasets[d].shape == Shape::kC3)
+      need(name, v.size(), 3 * m, "3 M");
+    else
+      need(name, v.size(), m, "M = size of ci");
+  });
   for (std::size_t c = 0; c < m; ++c) {
     if (!(0 <= s.ci[c] && s.ci[c] < s.cj[c] && static_cast<std::size_t>(s.cj[c]) < n))
       bad("contact " + std::to_string(c) + " is (" + std::to_string(s.ci[c]) + ", " + std::to_string(s.cj[c]) +
@@ -238,19 +235,10 @@ void RecordWriter::append_snapshot(const Snapshot& s) {
   w.ds[kDsSnapStep].append(&s.step, 1);
   w.ds[kDsSnapTime].append(&s.time, 1);
   w.ds[kDsSnapStrain].append(&s.strain, 1);
-  w.ds[kDsPosition].append(s.position.data(), 1);
-  w.ds[kDsVelocity].append(s.velocity.data(), 1);
-  w.ds[kDsAngularVelocity].append(s.spin.data(), 1);
+  for_each_particle_field(s, [&](RecordDataset d, const char*, const auto& v) { w.ds[d].append(v.data(), 1); });
   w.ds[kDsContactOffset].append(&offset, 1);
   w.ds[kDsContactCount].append(&count, 1);
-  w.ds[kDsContactI].append(s.ci.data(), m);
-  w.ds[kDsContactJ].append(s.cj.data(), m);
-  w.ds[kDsContactDelta].append(s.delta.data(), m);
-  w.ds[kDsContactFN].append(s.f_n.data(), m);
-  w.ds[kDsContactFT].append(s.f_t.data(), m);
-  w.ds[kDsContactXi].append(s.xi.data(), m);
-  w.ds[kDsContactEN].append(s.e_n.data(), m);
-  w.ds[kDsContactSliding].append(s.sliding.data(), m);
+  for_each_contact_field(s, [&](RecordDataset d, const char*, const auto& v) { w.ds[d].append(v.data(), m); });
   w.failed = false;
   w.written.frames += 1;
   w.written.contacts += m;

@@ -22,19 +22,6 @@ void DetectParams::validate() const {
     throw InputError("detect.pair_window_cap must be >= 1 (got " + std::to_string(pair_window_cap) + ")");
 }
 
-std::vector<ParamEntry> DetectParams::entries() const {
-  return {
-      {"detect", "threshold", exact_text(threshold), "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)"},
-      {"detect", "merge_gap", exact_text(merge_gap), "1", "strain gap below which same-sign jumps are one event"},
-      {"detect", "min_jump", exact_text(min_jump), "1", "absolute floor of the threshold on |dn_C - median| (0 = none)"},
-      {"detect", "pair_tolerance", exact_text(pair_tolerance), "1",
-       "t-/t+: shortest pair within this many noise scales of the largest rise"},
-      {"detect", "pair_min_share", exact_text(pair_min_share), "1", "t-/t+: and rising at least this share of it"},
-      {"detect", "pair_window_cap", std::to_string(pair_window_cap), "1",
-       "longest window (samples) searched for the shortest pair"},
-  };
-}
-
 namespace {
 
 struct Run {

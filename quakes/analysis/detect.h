@@ -53,7 +53,19 @@ struct DetectParams {
   std::int64_t pair_window_cap = 5000;
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "detect";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("threshold", s.threshold, "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)");
+    f("merge_gap", s.merge_gap, "1", "strain gap below which same-sign jumps are one event");
+    f("min_jump", s.min_jump, "1", "absolute floor of the threshold on |dn_C - median| (0 = none)");
+    f("pair_tolerance", s.pair_tolerance, "1",
+      "t-/t+: shortest pair within this many noise scales of the largest rise");
+    f("pair_min_share", s.pair_min_share, "1", "t-/t+: and rising at least this share of it");
+    f("pair_window_cap", s.pair_window_cap, "1", "longest window (samples) searched for the shortest pair");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct Event {

@@ -16,15 +16,6 @@ void IncrementParams::validate() const {
     throw InputError("increments.confidence must be in (0, 1) (got " + exact_text(confidence) + ")");
 }
 
-std::vector<ParamEntry> IncrementParams::entries() const {
-  return {
-      {"increments", "dt_q", exact_text(dt_q), "1", "increment interval as a strain step"},
-      {"increments", "min_lags", std::to_string(min_lags), "1", "shortest series accepted, in increment intervals"},
-      {"increments", "drop_level", exact_text(drop_level), "1", "level of drho_EE/mean(rho_EE) for frac_below"},
-      {"increments", "confidence", exact_text(confidence), "1", "confidence of the interval of the CDF at 0"},
-  };
-}
-
 double normal_quantile(double q) {
   // Bisection on the normal CDF: 200 halvings of [-40, 40] reach double precision, and the
   // quantile is needed once per run.

@@ -34,7 +34,16 @@ struct IncrementParams {
   double confidence = 0.95;    // of the interval of F(0)
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "increments";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("dt_q", s.dt_q, "1", "increment interval as a strain step");
+    f("min_lags", s.min_lags, "1", "shortest series accepted, in increment intervals");
+    f("drop_level", s.drop_level, "1", "level of drho_EE/mean(rho_EE) for frac_below");
+    f("confidence", s.confidence, "1", "confidence of the interval of the CDF at 0");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct IncrementResult {

@@ -32,19 +32,6 @@ void RegimeParams::validate() const {
     throw InputError("regime.release_type_sigma must be >= 0 (got " + exact_text(release_type_sigma) + ")");
 }
 
-std::vector<ParamEntry> RegimeParams::entries() const {
-  return {
-      {"regime", "quake_fraction", exact_text(quake_fraction), "1",
-       "fraction of increments below drop_level at or above which a run is quaking"},
-      {"regime", "min_events", std::to_string(min_events), "1", "fewest quakes for a quaking run"},
-      {"regime", "min_rate", exact_text(min_rate), "1", "fewest quakes per unit strain for a quaking run"},
-      {"regime", "type_fraction", exact_text(type_fraction), "1", "share of one type for a pure Type-I/II label"},
-      {"regime", "mu_split", exact_text(mu_split), "1", "mean friction coefficient between full friction and free slipping"},
-      {"regime", "release_type_sigma", exact_text(release_type_sigma), "1",
-       "net n_C change, in noise scales of dn_C, that types an energy release without an n_C-jump event"},
-  };
-}
-
 RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p) {
   p.validate();
   RegimeResult r;

@@ -45,7 +45,20 @@ struct RegimeParams {
   double release_type_sigma = 2.0; // n_C change (noise scales) that types an energy release
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "regime";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("quake_fraction", s.quake_fraction, "1",
+      "fraction of increments below drop_level at or above which a run is quaking");
+    f("min_events", s.min_events, "1", "fewest quakes for a quaking run");
+    f("min_rate", s.min_rate, "1", "fewest quakes per unit strain for a quaking run");
+    f("type_fraction", s.type_fraction, "1", "share of one type for a pure Type-I/II label");
+    f("mu_split", s.mu_split, "1", "mean friction coefficient between full friction and free slipping");
+    f("release_type_sigma", s.release_type_sigma, "1",
+      "net n_C change, in noise scales of dn_C, that types an energy release without an n_C-jump event");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct RegimeInput {

@@ -15,17 +15,9 @@
 #include <string>
 #include <vector>
 
-namespace quakes {
+#include "quakes/analysis/params.h"
 
-// One stored parameter or derived number: printed in CSV headers, JSON "parameters"
-// objects and the catalog's /parameters/<section> attributes.
-struct ParamEntry {
-  std::string section;
-  std::string key;
-  std::string value;  // textual, doubles as exact_text
-  std::string unit;   // "1" dimensionless, "" text
-  std::string description;
-};
+namespace quakes {
 
 // Throws DataError naming the series, the sample and its value if any entry is NaN or
 // infinite (allow_pos_inf: +inf is accepted, e.g. the inertia number where P <= 0).

@@ -18,15 +18,6 @@ void SpectrumParams::validate() const {
     throw InputError("spectrum.detrend must be linear, constant or none (got '" + detrend + "')");
 }
 
-std::vector<ParamEntry> SpectrumParams::entries() const {
-  return {
-      {"spectrum", "segments", std::to_string(segments), "1", "Welch segments asked for"},
-      {"spectrum", "overlap", exact_text(overlap), "1", "fraction of a segment shared with the next"},
-      {"spectrum", "window", window, "", "window applied to each segment: hann | boxcar"},
-      {"spectrum", "detrend", detrend, "", "trend removed from each segment before the window: linear | constant | none"},
-  };
-}
-
 std::vector<double> detrended(std::span<const double> x, const std::string& how) {
   std::vector<double> y(x.begin(), x.end());
   const std::size_t n = y.size();

@@ -35,7 +35,16 @@ struct SpectrumParams {
   std::string detrend = "linear";  // "linear" | "constant" | "none", per segment
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "spectrum";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("segments", s.segments, "1", "Welch segments asked for");
+    f("overlap", s.overlap, "1", "fraction of a segment shared with the next");
+    f("window", s.window, "", "window applied to each segment: hann | boxcar");
+    f("detrend", s.detrend, "", "trend removed from each segment before the window: linear | constant | none");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct Psd {

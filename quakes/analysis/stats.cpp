@@ -31,26 +31,6 @@ void StatsParams::validate() const {
     if (!(std::isfinite(t) && t > 0)) throw InputError("stats.sweep thresholds must be > 0 (got " + exact_text(t) + ")");
 }
 
-std::vector<ParamEntry> StatsParams::entries() const {
-  std::string s;
-  for (double t : sweep) {
-    if (!s.empty()) s += ',';
-    s += exact_text(t);
-  }
-  return {
-      {"stats", "p_precision", exact_text(p_precision), "1", "precision of the bootstrap p-value (0.25/eps^2 replicates); 0 skips it"},
-      {"stats", "error_resamples", std::to_string(error_resamples), "1", "bootstrap resamples for the error of alpha; 0 skips them"},
-      {"stats", "seed", std::to_string(seed), "1", "seed of the bootstrap random generators"},
-      {"stats", "min_samples", std::to_string(min_samples), "1", "fewest positive values for a fit"},
-      {"stats", "xmin_method", xmin_method, "", "search for x_min: linear (every candidate) or stratified"},
-      {"stats", "xmin", exact_text(xmin), "1", "fixed x_min of the fits; 0 = chosen by the KS distance"},
-      {"stats", "finite_size_correction", finite_size_correction ? "true" : "false", "", "plfit's finite-size correction"},
-      {"stats", "llr_significance", exact_text(llr_significance), "1", "Vuong p below which a preference is reported"},
-      {"stats", "mc_energy", exact_text(mc_energy), "J", "energy of completeness of the b-value (J, or Pa without volume); 0 = fitted x_min"},
-      {"stats", "sweep", s, "1", "detection thresholds of the exponent sweep"},
-  };
-}
-
 Ccdf ccdf(std::span<const double> values) {
   std::vector<double> v(values.begin(), values.end());
   std::sort(v.begin(), v.end());
@@ -147,6 +127,120 @@ struct QuietPlfit {
   ~QuietPlfit() { plfit_set_error_handler(old); }
 };
 
+// Why values (sorted, positive) cannot be fitted under p, or "" when they can.
+std::string fit_refusal(const std::vector<double>& x, const StatsParams& p) {
+  std::vector<double> u = x;
+  u.erase(std::unique(u.begin(), u.end()), u.end());
+  if (x.size() < static_cast<std::size_t>(p.min_samples))
+    return std::to_string(x.size()) + " positive values, fewer than stats.min_samples = " + std::to_string(p.min_samples);
+  if (u.size() < 3) return std::to_string(u.size()) + " distinct values: at least 3 are needed";
+  if (p.xmin > 0 && static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double v) { return v >= p.xmin; })) <
+                        static_cast<std::size_t>(p.min_samples))
+    return "fewer than stats.min_samples = " + std::to_string(p.min_samples) + " values at or above stats.xmin = " +
+           exact_text(p.xmin);
+  return "";
+}
+
+// plfit's estimate of xmin (unless p fixes it), alpha, D and, with bootstrap, the p-value.
+int run_plfit(const std::vector<double>& x, const StatsParams& p, bool bootstrap, plfit_result_t& res) {
+  plfit_continuous_options_t opt;
+  plfit_continuous_options_init(&opt);
+  opt.finite_size_correction = p.finite_size_correction ? 1 : 0;
+  opt.xmin_method = p.xmin_method == "linear" ? PLFIT_LINEAR_ONLY : PLFIT_STRATIFIED_SAMPLING;
+  opt.p_value_method = bootstrap ? PLFIT_P_VALUE_EXACT : PLFIT_P_VALUE_SKIP;
+  opt.p_value_precision = bootstrap ? p.p_precision : 0.01;
+  // plfit's Mersenne Twister filled from our own seeded generator: its plfit_mt_init would
+  // draw from the C library's global rand().
+  plfit_mt_rng_t rng;
+  std::mt19937 gen(static_cast<std::mt19937::result_type>(p.seed ^ (p.seed >> 32)));
+  for (auto& word : rng.mt_buffer) word = static_cast<std::uint32_t>(gen());
+  rng.mt_index = 0;
+  opt.rng = &rng;
+  QuietPlfit quiet;
+  std::vector<double> work = x;  // plfit copies, but takes a non-const pointer
+  return p.xmin > 0 ? plfit_estimate_alpha_continuous(work.data(), work.size(), p.xmin, &opt, &res)
+                    : plfit_continuous(work.data(), work.size(), &opt, &res);
+}
+
+// Standard deviations of alpha and xmin over p.error_resamples resamples of x with
+// replacement (NaN when fewer than two resamples could be fitted).
+void bootstrap_errors(const std::vector<double>& x, const StatsParams& p, PowerLawFit& fit) {
+  StatsParams q = p;
+  q.p_precision = 0;
+  q.error_resamples = 0;
+  q.seed = p.seed + 1;
+  std::mt19937_64 pick(p.seed + 1);
+  std::uniform_int_distribution<std::size_t> idx(0, x.size() - 1);
+  double sa = 0, sa2 = 0, sx = 0, sx2 = 0;
+  int n_ok = 0;
+  std::vector<double> resample(x.size());
+  for (int k = 0; k < p.error_resamples; ++k) {
+    for (double& v : resample) v = x[idx(pick)];
+    const PowerLawFit f = fit_power_law(resample, q, false);
+    if (!f.fitted) continue;
+    sa += f.alpha;
+    sa2 += f.alpha * f.alpha;
+    sx += f.xmin;
+    sx2 += f.xmin * f.xmin;
+    ++n_ok;
+  }
+  if (n_ok >= 2) {
+    const double m = static_cast<double>(n_ok);
+    fit.alpha_err_bootstrap = std::sqrt(std::max(0.0, (sa2 - sa * sa / m) / (m - 1)));
+    fit.xmin_err_bootstrap = std::sqrt(std::max(0.0, (sx2 - sx * sx / m) / (m - 1)));
+  }
+}
+
+double power_law_logpdf(const PowerLawFit& fit, double v) {
+  return std::log((fit.alpha - 1) / fit.xmin) - fit.alpha * std::log(v / fit.xmin);
+}
+
+// The tail against an exponential above xmin (maximum likelihood rate 1 / (mean - xmin)).
+void compare_exponential(const std::vector<double>& tail, const StatsParams& p, PowerLawFit& fit) {
+  double mt = 0;
+  for (double v : tail) mt += v;
+  mt /= static_cast<double>(tail.size());
+  if (!(mt > fit.xmin)) {
+    fit.vs_exponential.favours = "neither";
+    return;
+  }
+  fit.exp_lambda = 1.0 / (mt - fit.xmin);
+  std::vector<double> l;
+  for (double v : tail)
+    l.push_back(power_law_logpdf(fit, v) - (std::log(fit.exp_lambda) - fit.exp_lambda * (v - fit.xmin)));
+  fit.vs_exponential = vuong(l, p.llr_significance, "exponential");
+}
+
+// The tail against a lognormal truncated at xmin (mu, sigma by Nelder-Mead on the likelihood).
+void compare_lognormal(const std::vector<double>& tail, const StatsParams& p, PowerLawFit& fit) {
+  const double nt = static_cast<double>(tail.size());
+  double ml = 0, sl = 0;
+  for (double v : tail) ml += std::log(v);
+  ml /= nt;
+  for (double v : tail) sl += (std::log(v) - ml) * (std::log(v) - ml);
+  sl = std::sqrt(sl / nt);
+  if (!(sl > 0)) {
+    fit.vs_lognormal.favours = "neither";
+    return;
+  }
+  const double lxmin = std::log(fit.xmin);
+  auto nll = [&](const std::array<double, 2>& q) {
+    const double mu = q[0], s = std::exp(q[1]);
+    const double log_q = log_half_erfc((lxmin - mu) / (s * std::sqrt(2.0)));
+    double sum = 0;
+    for (double v : tail) sum -= lognormal_logpdf(v, mu, s, log_q);
+    return std::isfinite(sum) ? sum : 1e300;
+  };
+  const auto best = nelder_mead(nll, {ml, std::log(sl)}, {0.5 * sl + 0.1, 0.3});
+  fit.lognormal_mu = best[0];
+  fit.lognormal_sigma = std::exp(best[1]);
+  const double log_q = log_half_erfc((lxmin - fit.lognormal_mu) / (fit.lognormal_sigma * std::sqrt(2.0)));
+  std::vector<double> l;
+  for (double v : tail)
+    l.push_back(power_law_logpdf(fit, v) - lognormal_logpdf(v, fit.lognormal_mu, fit.lognormal_sigma, log_q));
+  fit.vs_lognormal = vuong(l, p.llr_significance, "lognormal");
+}
+
 }  // namespace
 
 PowerLawFit fit_power_law(std::span<const double> values, const StatsParams& p, bool full) {
@@ -157,45 +251,12 @@ PowerLawFit fit_power_law(std::span<const double> values, const StatsParams& p, 
     if (std::isfinite(v) && v > 0) x.push_back(v);
   fit.n = x.size();
   std::sort(x.begin(), x.end());
-  std::vector<double> u = x;
-  u.erase(std::unique(u.begin(), u.end()), u.end());
-  if (fit.n < static_cast<std::size_t>(p.min_samples)) {
-    fit.reason = std::to_string(fit.n) + " positive values, fewer than stats.min_samples = " + std::to_string(p.min_samples);
-    return fit;
-  }
-  if (u.size() < 3) {
-    fit.reason = std::to_string(u.size()) + " distinct values: at least 3 are needed";
-    return fit;
-  }
-  if (p.xmin > 0 && static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double v) { return v >= p.xmin; })) <
-                        static_cast<std::size_t>(p.min_samples)) {
-    fit.reason = "fewer than stats.min_samples = " + std::to_string(p.min_samples) + " values at or above stats.xmin = " +
-                 exact_text(p.xmin);
-    return fit;
-  }
+  fit.reason = fit_refusal(x, p);
+  if (!fit.reason.empty()) return fit;
 
-  plfit_continuous_options_t opt;
-  plfit_continuous_options_init(&opt);
-  opt.finite_size_correction = p.finite_size_correction ? 1 : 0;
-  opt.xmin_method = p.xmin_method == "linear" ? PLFIT_LINEAR_ONLY : PLFIT_STRATIFIED_SAMPLING;
   const bool bootstrap = full && p.p_precision > 0;
-  opt.p_value_method = bootstrap ? PLFIT_P_VALUE_EXACT : PLFIT_P_VALUE_SKIP;
-  opt.p_value_precision = bootstrap ? p.p_precision : 0.01;
-  // plfit's Mersenne Twister filled from our own seeded generator: its plfit_mt_init would
-  // draw from the C library's global rand().
-  plfit_mt_rng_t rng;
-  std::mt19937 gen(static_cast<std::mt19937::result_type>(p.seed ^ (p.seed >> 32)));
-  for (auto& word : rng.mt_buffer) word = static_cast<std::uint32_t>(gen());
-  rng.mt_index = 0;
-  opt.rng = &rng;
   plfit_result_t res;
-  int rc;
-  {
-    QuietPlfit quiet;
-    std::vector<double> work = x;  // plfit copies, but takes a non-const pointer
-    rc = p.xmin > 0 ? plfit_estimate_alpha_continuous(work.data(), work.size(), p.xmin, &opt, &res)
-                    : plfit_continuous(work.data(), work.size(), &opt, &res);
-  }
+  const int rc = run_plfit(x, p, bootstrap, res);
   if (rc != PLFIT_SUCCESS) {
     fit.reason = std::string("plfit failed: ") + plfit_strerror(rc);
     return fit;
@@ -210,76 +271,13 @@ PowerLawFit fit_power_law(std::span<const double> values, const StatsParams& p, 
   for (double v : x)
     if (v >= fit.xmin) tail.push_back(v);
   fit.n_tail = tail.size();
-  const double nt = static_cast<double>(fit.n_tail);
-  fit.alpha_err = (fit.alpha - 1) / std::sqrt(nt);
-
+  fit.alpha_err = (fit.alpha - 1) / std::sqrt(static_cast<double>(fit.n_tail));
   fit.alpha_err_bootstrap = std::nan("");
   fit.xmin_err_bootstrap = std::nan("");
   if (!full) return fit;
-  if (p.error_resamples > 0) {
-    StatsParams q = p;
-    q.p_precision = 0;
-    q.error_resamples = 0;
-    q.seed = p.seed + 1;
-    std::mt19937_64 pick(p.seed + 1);
-    std::uniform_int_distribution<std::size_t> idx(0, x.size() - 1);
-    double sa = 0, sa2 = 0, sx = 0, sx2 = 0;
-    int n_ok = 0;
-    std::vector<double> resample(x.size());
-    for (int k = 0; k < p.error_resamples; ++k) {
-      for (double& v : resample) v = x[idx(pick)];
-      const PowerLawFit f = fit_power_law(resample, q, false);
-      if (!f.fitted) continue;
-      sa += f.alpha;
-      sa2 += f.alpha * f.alpha;
-      sx += f.xmin;
-      sx2 += f.xmin * f.xmin;
-      ++n_ok;
-    }
-    if (n_ok >= 2) {
-      const double m = static_cast<double>(n_ok);
-      fit.alpha_err_bootstrap = std::sqrt(std::max(0.0, (sa2 - sa * sa / m) / (m - 1)));
-      fit.xmin_err_bootstrap = std::sqrt(std::max(0.0, (sx2 - sx * sx / m) / (m - 1)));
-    }
-  }
-
-  auto pl_logpdf = [&](double v) { return std::log((fit.alpha - 1) / fit.xmin) - fit.alpha * std::log(v / fit.xmin); };
-  double mt = 0;
-  for (double v : tail) mt += v;
-  mt /= nt;
-  if (mt > fit.xmin) {
-    fit.exp_lambda = 1.0 / (mt - fit.xmin);
-    std::vector<double> l;
-    for (double v : tail) l.push_back(pl_logpdf(v) - (std::log(fit.exp_lambda) - fit.exp_lambda * (v - fit.xmin)));
-    fit.vs_exponential = vuong(l, p.llr_significance, "exponential");
-  } else {
-    fit.vs_exponential.favours = "neither";
-  }
-
-  double ml = 0, sl = 0;
-  for (double v : tail) ml += std::log(v);
-  ml /= nt;
-  for (double v : tail) sl += (std::log(v) - ml) * (std::log(v) - ml);
-  sl = std::sqrt(sl / nt);
-  if (sl > 0) {
-    const double lxmin = std::log(fit.xmin);
-    auto nll = [&](const std::array<double, 2>& q) {
-      const double mu = q[0], s = std::exp(q[1]);
-      const double log_q = log_half_erfc((lxmin - mu) / (s * std::sqrt(2.0)));
-      double sum = 0;
-      for (double v : tail) sum -= lognormal_logpdf(v, mu, s, log_q);
-      return std::isfinite(sum) ? sum : 1e300;
-    };
-    const auto best = nelder_mead(nll, {ml, std::log(sl)}, {0.5 * sl + 0.1, 0.3});
-    fit.lognormal_mu = best[0];
-    fit.lognormal_sigma = std::exp(best[1]);
-    const double log_q = log_half_erfc((lxmin - fit.lognormal_mu) / (fit.lognormal_sigma * std::sqrt(2.0)));
-    std::vector<double> l;
-    for (double v : tail) l.push_back(pl_logpdf(v) - lognormal_logpdf(v, fit.lognormal_mu, fit.lognormal_sigma, log_q));
-    fit.vs_lognormal = vuong(l, p.llr_significance, "lognormal");
-  } else {
-    fit.vs_lognormal.favours = "neither";
-  }
+  if (p.error_resamples > 0) bootstrap_errors(x, p, fit);
+  compare_exponential(tail, p, fit);
+  compare_lognormal(tail, p, fit);
   return fit;
 }
 

@@ -54,7 +54,23 @@ struct StatsParams {
   std::vector<double> sweep = {3, 4, 5, 6, 8, 10};  // detection thresholds of the exponent sweep
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "stats";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("p_precision", s.p_precision, "1", "precision of the bootstrap p-value (0.25/eps^2 replicates); 0 skips it");
+    f("error_resamples", s.error_resamples, "1", "bootstrap resamples for the error of alpha; 0 skips them");
+    f("seed", s.seed, "1", "seed of the bootstrap random generators");
+    f("min_samples", s.min_samples, "1", "fewest positive values for a fit");
+    f("xmin_method", s.xmin_method, "", "search for x_min: linear (every candidate) or stratified");
+    f("xmin", s.xmin, "1", "fixed x_min of the fits; 0 = chosen by the KS distance");
+    f("finite_size_correction", s.finite_size_correction, "", "plfit's finite-size correction");
+    f("llr_significance", s.llr_significance, "1", "Vuong p below which a preference is reported");
+    f("mc_energy", s.mc_energy, "J",
+      "energy of completeness of the b-value (J, or Pa without volume); 0 = fitted x_min");
+    f("sweep", s.sweep, "1", "detection thresholds of the exponent sweep");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct Ccdf {

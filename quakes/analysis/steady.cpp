@@ -19,18 +19,6 @@ void SteadyParams::validate() const {
     throw InputError("steady.inertia_fraction must be in [0, 1) (got " + exact_text(inertia_fraction) + ")");
 }
 
-std::vector<ParamEntry> SteadyParams::entries() const {
-  return {
-      {"steady", "block", exact_text(block), "1", "strain width of the reported windows (means and errors along the run)"},
-      {"steady", "batches", std::to_string(batches), "1", "batches per window for its batch-means error"},
-      {"steady", "batch", exact_text(batch), "1", "strain width of the batch means the MSER truncation works on"},
-      {"steady", "window", exact_text(window), "1", "strain of the final averaging window"},
-      {"steady", "inertia_limit", exact_text(inertia_limit), "1", "quasi-static bound on the inertia number"},
-      {"steady", "inertia_fraction", exact_text(inertia_fraction), "1",
-       "largest fraction of shear samples above inertia_limit for a quasi-static run"},
-  };
-}
-
 WindowMean window_mean(std::span<const double> strain, std::span<const double> x, std::size_t from, std::size_t to,
                        int batches) {
   WindowMean w;

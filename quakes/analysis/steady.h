@@ -41,7 +41,19 @@ struct SteadyParams {
   double inertia_fraction = 0.01; // largest fraction of samples above it for a quasi-static run
 
   void validate() const;  // throws InputError
-  std::vector<ParamEntry> entries() const;
+  static constexpr const char* kSection = "steady";
+  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f("block", s.block, "1", "strain width of the reported windows (means and errors along the run)");
+    f("batches", s.batches, "1", "batches per window for its batch-means error");
+    f("batch", s.batch, "1", "strain width of the batch means the MSER truncation works on");
+    f("window", s.window, "1", "strain of the final averaging window");
+    f("inertia_limit", s.inertia_limit, "1", "quasi-static bound on the inertia number");
+    f("inertia_fraction", s.inertia_fraction, "1",
+      "largest fraction of shear samples above inertia_limit for a quasi-static run");
+  }
+  std::vector<ParamEntry> entries() const { return param_entries(*this); }
 };
 
 struct WindowMean {

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 
 #include "quakes/analysis/errors.h"
 
@@ -64,27 +63,28 @@ std::vector<double> parse_list(const std::string& text, const std::string& name)
 }
 
 // An option bound to x, with x's current value as its default, shown as the text that reads
-// back exactly (exact_text for numbers, true/false for switches).
+// back exactly (param_text: exact_text for numbers, true/false for switches).
 template <class T>
-po::typed_value<T>* with_default(T& x) {
-  if constexpr (std::is_same_v<T, bool>) return po::value(&x)->default_value(x, x ? "true" : "false");
-  else if constexpr (std::is_floating_point_v<T>) return po::value(&x)->default_value(x, exact_text(x));
-  else return po::value(&x)->default_value(x);
+po::typed_value<T>* with_default(T& x, const std::string&) {
+  return po::value(&x)->default_value(x, param_text(x));
+}
+// A list option: read as text, parsed into x by po::notify.
+po::typed_value<std::string>* with_default(std::vector<double>& x, const std::string& name) {
+  return po::value<std::string>()->default_value(param_text(x))->notifier(
+      [&x, name](const std::string& text) { x = parse_list(text, name); });
 }
 
-// Adds the option <section>.<key> bound to field, described by the parameters' own entries()
-// (the text that the records and the catalog store), so that --help and the files say one
-// thing. A key the parameters do not list is a programming error.
+// The options <section>.<key> of every field of params, bound to the fields and described by
+// the parameters' own list (the text that the records and the catalog store), so that --help
+// and the files say one thing.
 template <class Params>
-ParamEntry param_entry(const Params& params, const std::string& key) {
-  for (const ParamEntry& e : params.entries())
-    if (e.key == key) return e;
-  throw std::logic_error("option " + key + " has no parameter entry");
-}
-template <class Params, class T>
-void add_param(po::options_description& d, const Params& params, T& field, const std::string& key) {
-  const ParamEntry e = param_entry(params, key);
-  d.add_options()((e.section + "." + key).c_str(), with_default(field), e.description.c_str());
+po::options_description param_options(const char* title, Params& params) {
+  po::options_description d(title);
+  Params::fields(params, [&](const char* key, auto& field, const char*, const char* description) {
+    const std::string name = std::string(Params::kSection) + "." + key;
+    d.add_options()(name.c_str(), with_default(field, name), description);
+  });
+  return d;
 }
 
 }  // namespace
@@ -109,28 +109,27 @@ void refuse_outputs_over_inputs(const Options& o) {
 }
 }  // namespace
 
-Options parse_command_line(int argc, char** argv) {
-  Options o;
-  if (argc < 2) throw InputError("no command given (see quakes --help)");
-  o.command = argv[1];
-  if (o.command == "--help" || o.command == "-h" || o.command == "help") {
-    o.help = true;
-    o.help_text = kUsage;
-    return o;
-  }
-  const std::vector<std::string> known = {"increments", "detect", "regime", "spectrum", "stats",
-                                          "catalog", "summary", "export", "diagram"};
-  if (std::find(known.begin(), known.end(), o.command) == known.end())
-    throw InputError("unknown command '" + o.command + "' (expected increments, detect, regime, spectrum, stats, "
-                     "catalog, summary, export or diagram; see quakes --help)");
-  const std::string& c = o.command;
-  const bool uses_inc = c != "spectrum", uses_det = c != "spectrum" && c != "increments";
-  const bool many_inputs = c == "summary" || c == "diagram";
-  const bool uses_steady = c == "regime" || c == "summary" || c == "catalog" || c == "diagram";
-  const bool uses_reg = c == "regime" || c == "summary" || c == "diagram";
-  const bool uses_spec = c == "spectrum", uses_stats = c == "stats";
+namespace {
 
-  std::string sweep;
+const std::vector<std::string> kCommands = {"increments", "detect", "regime",  "spectrum", "stats",
+                                            "catalog",    "summary", "export", "diagram"};
+
+// Which option groups and how many records a command takes.
+struct CommandShape {
+  bool inc, det, reg, steady, spec, stats, many_inputs;
+  explicit CommandShape(const std::string& c)
+      : inc(c != "spectrum"),
+        det(c != "spectrum" && c != "increments"),
+        reg(c == "regime" || c == "summary" || c == "diagram"),
+        steady(c == "regime" || c == "summary" || c == "catalog" || c == "diagram"),
+        spec(c == "spectrum"),
+        stats(c == "stats"),
+        many_inputs(c == "summary" || c == "diagram") {}
+};
+
+// --help, --output and the options one command has alone.
+po::options_description general_options(Options& o) {
+  const std::string& c = o.command;
   po::options_description general("general");
   general.add_options()("help,h", "this help")("output,o", po::value(&o.output),
                                                 c == "catalog"   ? "HDF5 catalog to write (required)"
@@ -145,59 +144,60 @@ Options parse_command_line(int argc, char** argv) {
   if (c == "export")
     general.add_options()("event", po::value(&o.event), "the event to export (its index in `quakes detect`, from 0)")(
         "all", po::bool_switch(&o.all_events), "export every event that has snapshots on both sides");
+  return general;
+}
 
-  po::options_description inc("increments");
-  add_param(inc, o.inc, o.inc.dt_q, "dt_q");
-  add_param(inc, o.inc, o.inc.min_lags, "min_lags");
-  add_param(inc, o.inc, o.inc.drop_level, "drop_level");
-  add_param(inc, o.inc, o.inc.confidence, "confidence");
-  po::options_description det("detect");
-  add_param(det, o.det, o.det.threshold, "threshold");
-  add_param(det, o.det, o.det.merge_gap, "merge_gap");
-  add_param(det, o.det, o.det.min_jump, "min_jump");
-  add_param(det, o.det, o.det.pair_tolerance, "pair_tolerance");
-  add_param(det, o.det, o.det.pair_min_share, "pair_min_share");
-  add_param(det, o.det, o.det.pair_window_cap, "pair_window_cap");
-  po::options_description reg("regime");
-  add_param(reg, o.reg, o.reg.quake_fraction, "quake_fraction");
-  add_param(reg, o.reg, o.reg.min_events, "min_events");
-  add_param(reg, o.reg, o.reg.min_rate, "min_rate");
-  add_param(reg, o.reg, o.reg.type_fraction, "type_fraction");
-  add_param(reg, o.reg, o.reg.mu_split, "mu_split");
-  add_param(reg, o.reg, o.reg.release_type_sigma, "release_type_sigma");
-  po::options_description sty("steady state and quasi-static check");
-  add_param(sty, o.steady, o.steady.block, "block");
-  add_param(sty, o.steady, o.steady.batches, "batches");
-  add_param(sty, o.steady, o.steady.batch, "batch");
-  add_param(sty, o.steady, o.steady.window, "window");
-  add_param(sty, o.steady, o.steady.inertia_limit, "inertia_limit");
-  add_param(sty, o.steady, o.steady.inertia_fraction, "inertia_fraction");
-  po::options_description spec("spectrum");
-  add_param(spec, o.spec, o.spec.segments, "segments");
-  add_param(spec, o.spec, o.spec.overlap, "overlap");
-  add_param(spec, o.spec, o.spec.window, "window");
-  add_param(spec, o.spec, o.spec.detrend, "detrend");
-  po::options_description st("stats");
-  add_param(st, o.stats, o.stats.p_precision, "p_precision");
-  add_param(st, o.stats, o.stats.error_resamples, "error_resamples");
-  add_param(st, o.stats, o.stats.seed, "seed");
-  add_param(st, o.stats, o.stats.min_samples, "min_samples");
-  add_param(st, o.stats, o.stats.xmin_method, "xmin_method");
-  add_param(st, o.stats, o.stats.xmin, "xmin");
-  add_param(st, o.stats, o.stats.finite_size_correction, "finite_size_correction");
-  add_param(st, o.stats, o.stats.llr_significance, "llr_significance");
-  add_param(st, o.stats, o.stats.mc_energy, "mc_energy");
-  st.add_options()("stats.sweep", po::value(&sweep)->default_value("3,4,5,6,8,10"),
-                   param_entry(o.stats, "sweep").description.c_str());
+// Every option the command takes, in the order --help lists them.
+po::options_description command_options(Options& o, const CommandShape& k) {
+  po::options_description all("quakes " + o.command);
+  all.add(general_options(o));
+  if (k.inc) all.add(param_options("increments", o.inc));
+  if (k.det) all.add(param_options("detect", o.det));
+  if (k.reg) all.add(param_options("regime", o.reg));
+  if (k.steady) all.add(param_options("steady state and quasi-static check", o.steady));
+  if (k.spec) all.add(param_options("spectrum", o.spec));
+  if (k.stats) all.add(param_options("stats", o.stats));
+  return all;
+}
 
-  po::options_description all("quakes " + c);
-  all.add(general);
-  if (uses_inc) all.add(inc);
-  if (uses_det) all.add(det);
-  if (uses_reg) all.add(reg);
-  if (uses_steady) all.add(sty);
-  if (uses_spec) all.add(spec);
-  if (uses_stats) all.add(st);
+// What the parser cannot check: the number of records, the outputs, --event and --all, ranges.
+void check_options(const Options& o, const CommandShape& k, const po::variables_map& vm) {
+  const std::string& c = o.command;
+  if (o.inputs.empty()) throw InputError("quakes " + c + ": no input record given");
+  if (!k.many_inputs && o.inputs.size() > 1)
+    throw InputError("quakes " + c + " takes one record (got " + std::to_string(o.inputs.size()) + ")");
+  if (c == "catalog" && o.output.empty()) throw InputError("quakes catalog: --output (-o) is required");
+  refuse_outputs_over_inputs(o);
+  if (c == "export") {
+    const bool one = vm.count("event") > 0;
+    if (one == o.all_events) throw InputError("quakes export: give exactly one of --event K and --all");
+    if (one && o.event < 0) throw InputError("quakes export: --event must be >= 0 (got " + std::to_string(o.event) + ")");
+  }
+  o.inc.validate();
+  o.det.validate();
+  o.reg.validate();
+  o.steady.validate();
+  o.spec.validate();
+  o.stats.validate();
+}
+
+}  // namespace
+
+Options parse_command_line(int argc, char** argv) {
+  Options o;
+  if (argc < 2) throw InputError("no command given (see quakes --help)");
+  o.command = argv[1];
+  if (o.command == "--help" || o.command == "-h" || o.command == "help") {
+    o.help = true;
+    o.help_text = kUsage;
+    return o;
+  }
+  if (std::find(kCommands.begin(), kCommands.end(), o.command) == kCommands.end())
+    throw InputError("unknown command '" + o.command + "' (expected increments, detect, regime, spectrum, stats, "
+                     "catalog, summary, export or diagram; see quakes --help)");
+  const std::string& c = o.command;
+  const CommandShape k(c);
+  const po::options_description all = command_options(o, k);
   po::options_description hidden;
   hidden.add_options()("input", po::value(&o.inputs));
   po::options_description parse;
@@ -216,29 +216,13 @@ Options parse_command_line(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::ostringstream ss;
-    ss << "usage: quakes " << c << " [options] RECORD" << (many_inputs ? "..." : "")
+    ss << "usage: quakes " << c << " [options] RECORD" << (k.many_inputs ? "..." : "")
        << (c == "export" ? " (--event K | --all)" : "") << "\n" << all;
     o.help = true;
     o.help_text = ss.str();
     return o;
   }
-  if (uses_stats) o.stats.sweep = parse_list(sweep, "stats.sweep");
-  if (o.inputs.empty()) throw InputError("quakes " + c + ": no input record given");
-  if (!many_inputs && o.inputs.size() > 1)
-    throw InputError("quakes " + c + " takes one record (got " + std::to_string(o.inputs.size()) + ")");
-  if (c == "catalog" && o.output.empty()) throw InputError("quakes catalog: --output (-o) is required");
-  refuse_outputs_over_inputs(o);
-  if (c == "export") {
-    const bool one = vm.count("event") > 0;
-    if (one == o.all_events) throw InputError("quakes export: give exactly one of --event K and --all");
-    if (one && o.event < 0) throw InputError("quakes export: --event must be >= 0 (got " + std::to_string(o.event) + ")");
-  }
-  o.inc.validate();
-  o.det.validate();
-  o.reg.validate();
-  o.steady.validate();
-  o.spec.validate();
-  o.stats.validate();
+  check_options(o, k, vm);
   return o;
 }
 

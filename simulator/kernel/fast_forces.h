@@ -370,16 +370,11 @@ void collect_sink(const Law& law, const VerletList& list, const PairTable& pt, C
     const double sq = pt.row(PairTable::kSqrtDr)[k], delta = pt.row(PairTable::kDelta)[k];
     if (!(sq > 0.0)) continue;
     const double* r = pt.records() + PairTable::kFields * k;
-    sink.i.push_back(pt.i[k]);
-    sink.j.push_back(pt.j[k]);
-    sink.delta.push_back(delta);
-    sink.f_n.push_back(r[PairTable::kFn]);
-    sink.e_n.push_back(law.normal.energy(sq, delta));
-    sink.sliding.push_back((static_cast<int>(pt.row(PairTable::kFlags)[k]) & 1) != 0);
-    sink.f_t.push_back(r[PairTable::kFtx]);
-    sink.f_t.push_back(r[PairTable::kFty]);
-    sink.f_t.push_back(r[PairTable::kFtz]);
-    for (int c = 0; c < 3; ++c) sink.xi.push_back(Law::has_history ? list.m_xi[k][c] : 0.0);
+    const double no_history[3] = {0.0, 0.0, 0.0};
+    const double* xi = no_history;
+    if constexpr (Law::has_history) xi = list.m_xi[k].data();
+    sink.add(pt.i[k], pt.j[k], delta, r[PairTable::kFn], r + PairTable::kFtx, xi, law.normal.energy(sq, delta),
+             (static_cast<int>(pt.row(PairTable::kFlags)[k]) & 1) != 0);
   }
 }
 

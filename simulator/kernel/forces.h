@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "formats/record.h"
 #include "simulator/contact/geometry.h"
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/core/state.h"
@@ -37,16 +38,8 @@ struct StepTally {
   double sum_e_n = 0, sum_e_t = 0, sum_mu = 0;
 };
 
-// Every contact of a snapshot step, flat (3-vectors row-major).
-struct ContactSink {
-  std::vector<std::int64_t> i, j;
-  std::vector<double> delta, f_n, f_t, xi, e_n;
-  std::vector<std::uint8_t> sliding;
-  void clear() {
-    i.clear(); j.clear(); delta.clear(); f_n.clear(); f_t.clear(); xi.clear(); e_n.clear(); sliding.clear();
-  }
-};
-
+// Every contact of a snapshot step, flat (3-vectors row-major): the record's contact rows.
+using ContactSink = formats::ContactRows;
 
 // The pairs of mobile spheres [i_begin, i_end), adding into f and t (the particles' own arrays,
 // or one thread's buffers). dt_history is the step used for the spring increment: dt in a
@@ -128,18 +121,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         tally.sum_e_n += e_n;
         tally.sum_mu += res.mu;
         if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi);
-        if (sink) {
-          sink->i.push_back(static_cast<std::int64_t>(i));
-          sink->j.push_back(j);
-          sink->delta.push_back(g.delta);
-          sink->f_n.push_back(res.f_n);
-          sink->e_n.push_back(e_n);
-          sink->sliding.push_back(res.sliding);
-          for (int a = 0; a < 3; ++a) {
-            sink->f_t.push_back(res.f_t[a]);
-            sink->xi.push_back(xi[a]);
-          }
-        }
+        if (sink) sink->add(static_cast<std::int64_t>(i), j, g.delta, res.f_n, res.f_t.data(), xi.data(), e_n, res.sliding);
       }
     }
     f[i] += fi;

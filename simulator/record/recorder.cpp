@@ -169,14 +169,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
         s.velocity.push_back(p.v[k][d]);
         s.spin.push_back(p.w[k][d]);
       }
-    s.ci = sink->i;
-    s.cj = sink->j;
-    s.delta = sink->delta;
-    s.f_n = sink->f_n;
-    s.f_t = sink->f_t;
-    s.xi = sink->xi;
-    s.e_n = sink->e_n;
-    s.sliding = sink->sliding;
+    static_cast<formats::ContactRows&>(s) = *sink;
     m_writer->append_snapshot(s);
   }
 }

@@ -163,9 +163,9 @@ void compare_tally(Worst& w, const StepTally& ref, const StepTally& fast, bool t
 
 // Two sinks: the same contacts in the same order, values into w under prefix.
 void compare_sinks(Worst& w, const std::string& prefix, const ContactSink& ref, const ContactSink& fast) {
-  ASSERT_GT(ref.i.size(), 0u);
-  EXPECT_EQ(ref.i, fast.i) << prefix;
-  EXPECT_EQ(ref.j, fast.j) << prefix;
+  ASSERT_GT(ref.ci.size(), 0u);
+  EXPECT_EQ(ref.ci, fast.ci) << prefix;
+  EXPECT_EQ(ref.cj, fast.cj) << prefix;
   EXPECT_EQ(ref.sliding, fast.sliding) << prefix;
   w.put(prefix + ".delta", flat_diff(ref.delta, fast.delta).rel());
   w.put(prefix + ".f_n", flat_diff(ref.f_n, fast.f_n).rel());
@@ -455,7 +455,7 @@ TEST(FastKernel, RecordsAreBitIdenticalForOneTwoAndThreeThreads) {
     outs.push_back(std::move(o));
   }
   const Out& a = outs[0];
-  ASSERT_GT(a.sinks.i.size(), 500u);
+  ASSERT_GT(a.sinks.ci.size(), 500u);
   std::printf("%zu pairs in the list, %zu spheres\n", a.e->list.n_pairs(), a.e->p.size());
   for (std::size_t u = 1; u < outs.size(); ++u) {
     const Out& b = outs[u];
@@ -468,8 +468,8 @@ TEST(FastKernel, RecordsAreBitIdenticalForOneTwoAndThreeThreads) {
     EXPECT_EQ(a.e->list.m_j, b.e->list.m_j);
     EXPECT_EQ(a.e->list.m_xi, b.e->list.m_xi);
     EXPECT_EQ(a.tallies, b.tallies);
-    EXPECT_EQ(a.sinks.i, b.sinks.i);
-    EXPECT_EQ(a.sinks.j, b.sinks.j);
+    EXPECT_EQ(a.sinks.ci, b.sinks.ci);
+    EXPECT_EQ(a.sinks.cj, b.sinks.cj);
     EXPECT_EQ(a.sinks.delta, b.sinks.delta);
     EXPECT_EQ(a.sinks.f_n, b.sinks.f_n);
     EXPECT_EQ(a.sinks.f_t, b.sinks.f_t);

@@ -198,8 +198,8 @@ TEST(Observables, HandMadeConfigurationHasExactlyTheChosenContacts) {
   const std::vector<std::int64_t> ci = {0, 0, 0, 1, 2}, cj = {1, 2, 3, 6, 4};  // A-B, A-C, A-b1, B-t1, C-b2
   const double delta[] = {kDelta2, kDelta4, kDelta1, kDelta3, kDelta5};
   const double ri[] = {kRA, kRA, kRA, kRB, kRC}, rj[] = {kRB, kRC, kRw, kRw, kRw};
-  ASSERT_EQ(sink.i, ci);
-  ASSERT_EQ(sink.j, cj);
+  ASSERT_EQ(sink.ci, ci);
+  ASSERT_EQ(sink.cj, cj);
   for (std::size_t k = 0; k < ci.size(); ++k) {
     // delta = R_i + R_j - |r_i - r_j| loses digits to cancellation (|r| ~ 1e-2 m, delta ~ 1e-4 m)
     EXPECT_NEAR(sink.delta[k], delta[k], 1e-11 * delta[k]) << "contact " << k;
