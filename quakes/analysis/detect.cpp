@@ -41,6 +41,79 @@ void run_window(const Run& run, std::size_t L, std::size_t& lo, std::size_t& hi)
   }
 }
 
+// The increments dn_C over L samples less their median (into dev), and their noise scale.
+std::vector<double> centred_increments(std::span<const double> n_C, std::size_t L, DetectResult& r) {
+  const std::size_t m = n_C.size() - L;
+  std::vector<double> dev(m);
+  for (std::size_t i = 0; i < m; ++i) dev[i] = n_C[i + L] - n_C[i];
+  r.median_dn = median(dev);
+  std::vector<double> absdev(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    dev[i] -= r.median_dn;
+    absdev[i] = std::abs(dev[i]);
+  }
+  r.sigma = 1.4826 * median(absdev);
+  r.sigma_source = "mad";
+  if (r.sigma == 0) {
+    r.sigma = std::sqrt(variance(dev) + mean(dev) * mean(dev));
+    r.sigma_source = r.sigma > 0 ? "std" : "none";
+  }
+  return dev;
+}
+
+// Runs of same-sign increments past the threshold, merged across short gaps.
+std::vector<Run> flagged_runs(const std::vector<double>& dev, std::size_t L, DetectResult& r) {
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < dev.size(); ++i) {
+    if (!(std::abs(dev[i]) > r.threshold_abs)) continue;
+    ++r.n_flagged;
+    const int s = dev[i] > 0 ? 1 : -1;
+    // Same sign and contiguous, or closer than the merge gap, or still within one interval
+    // of the run's first increment (noise splitting the plateau of a jump near threshold).
+    if (!runs.empty() && runs.back().sign == s &&
+        (i - runs.back().b - 1 < std::max<std::size_t>(r.merge_gap_samples, 1) || i - runs.back().a < L))
+      runs.back().b = i;
+    else
+      runs.push_back({i, i, s});
+  }
+  return runs;
+}
+
+// The samples t- < t+ of a run's jump within [lo, hi].
+void bracket_jump(std::span<const double> n_C, const Run& run, std::size_t lo, std::size_t hi, double sigma,
+                  const DetectParams& p, std::size_t& best_p, std::size_t& best_q) {
+  // Best pair p < q in [lo, hi]: for each q, the p before it with the smallest s n_C(p)
+  // (the latest one among equals, for the shortest pair).
+  const double s = run.sign;
+  std::size_t cur_p = lo;
+  best_p = lo;
+  best_q = lo + 1;
+  double best = -INFINITY;
+  for (std::size_t q = lo + 1; q <= hi; ++q) {
+    if (s * n_C[q - 1] <= s * n_C[cur_p]) cur_p = q - 1;
+    const double rise = s * (n_C[q] - n_C[cur_p]);
+    if (rise > best) {
+      best = rise;
+      best_p = cur_p;
+      best_q = q;
+    }
+  }
+  // The widest-rising pair reaches out to noise extremes at the window's edges (each a
+  // couple of noise scales off); the shortest pair that rises to within pair_tolerance
+  // noise scales of it brackets the jump itself. (Skipped for windows so long that the
+  // O(window x duration) search would be slow.)
+  if (!(sigma > 0 && hi - lo <= static_cast<std::size_t>(p.pair_window_cap))) return;
+  // ... but never less than a share of it, so that a jump near the threshold keeps its size.
+  const double target = std::max(best - p.pair_tolerance * sigma, p.pair_min_share * best);
+  for (std::size_t d = 1; d <= best_q - best_p; ++d)
+    for (std::size_t q0 = lo; q0 + d <= hi; ++q0)
+      if (s * (n_C[q0 + d] - n_C[q0]) >= target) {
+        best_p = q0;
+        best_q = q0 + d;
+        return;
+      }
+}
+
 }  // namespace
 
 DetectResult detect_events(std::span<const double> time, std::span<const double> strain,
@@ -59,73 +132,15 @@ DetectResult detect_events(std::span<const double> time, std::span<const double>
   DetectResult r;
   r.lag = lag_for(strain, inc.dt_q, inc.min_lags);
   r.merge_gap_samples = static_cast<std::size_t>(std::llround(p.merge_gap / sampling.step));
-  const std::size_t n = strain.size(), L = r.lag, m = n - L;
-
-  std::vector<double> dev(m);
-  for (std::size_t i = 0; i < m; ++i) dev[i] = n_C[i + L] - n_C[i];
-  r.median_dn = median(dev);
-  std::vector<double> absdev(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    dev[i] -= r.median_dn;
-    absdev[i] = std::abs(dev[i]);
-  }
-  r.sigma = 1.4826 * median(absdev);
-  r.sigma_source = "mad";
-  if (r.sigma == 0) {
-    r.sigma = std::sqrt(variance(dev) + mean(dev) * mean(dev));
-    r.sigma_source = r.sigma > 0 ? "std" : "none";
-  }
+  const std::size_t L = r.lag;
+  const std::vector<double> dev = centred_increments(n_C, L, r);
   r.threshold_abs = std::max(p.threshold * r.sigma, p.min_jump);
   if (r.threshold_abs == 0) return r;
 
-  std::vector<Run> runs;
-  for (std::size_t i = 0; i < m; ++i) {
-    if (!(std::abs(dev[i]) > r.threshold_abs)) continue;
-    ++r.n_flagged;
-    const int s = dev[i] > 0 ? 1 : -1;
-    // Same sign and contiguous, or closer than the merge gap, or still within one interval
-    // of the run's first increment (noise splitting the plateau of a jump near threshold).
-    if (!runs.empty() && runs.back().sign == s &&
-        (i - runs.back().b - 1 < std::max<std::size_t>(r.merge_gap_samples, 1) || i - runs.back().a < L))
-      runs.back().b = i;
-    else
-      runs.push_back({i, i, s});
-  }
-
-  for (const Run& run : runs) {
-    std::size_t lo, hi;
+  for (const Run& run : flagged_runs(dev, L, r)) {
+    std::size_t lo, hi, best_p, best_q;
     run_window(run, L, lo, hi);
-    // Best pair p < q in [lo, hi]: for each q, the p before it with the smallest s n_C(p)
-    // (the latest one among equals, for the shortest pair).
-    const double s = run.sign;
-    std::size_t best_p = lo, best_q = lo + 1, cur_p = lo;
-    double best = -INFINITY;
-    for (std::size_t q = lo + 1; q <= hi; ++q) {
-      if (s * n_C[q - 1] <= s * n_C[cur_p]) cur_p = q - 1;
-      const double rise = s * (n_C[q] - n_C[cur_p]);
-      if (rise > best) {
-        best = rise;
-        best_p = cur_p;
-        best_q = q;
-      }
-    }
-    // The widest-rising pair reaches out to noise extremes at the window's edges (each a
-    // couple of noise scales off); the shortest pair that rises to within pair_tolerance
-    // noise scales of it brackets the jump itself. (Skipped for windows so long that the
-    // O(window x duration) search would be slow.)
-    if (r.sigma > 0 && hi - lo <= static_cast<std::size_t>(p.pair_window_cap)) {
-      // ... but never less than a share of it, so that a jump near the threshold keeps its size.
-      const double target = std::max(best - p.pair_tolerance * r.sigma, p.pair_min_share * best);
-      bool found = false;
-      for (std::size_t d = 1; d <= best_q - best_p && !found; ++d)
-        for (std::size_t q0 = lo; q0 + d <= hi; ++q0)
-          if (s * (n_C[q0 + d] - n_C[q0]) >= target) {
-            best_p = q0;
-            best_q = q0 + d;
-            found = true;
-            break;
-          }
-    }
+    bracket_jump(n_C, run, lo, hi, r.sigma, p, best_p, best_q);
     Event e;
     e.index_minus = best_p;
     e.index_plus = best_q;

@@ -40,6 +40,75 @@ WindowMean window_mean(std::span<const double> strain, std::span<const double> x
   return w;
 }
 
+namespace {
+
+// Index of the first sample with strain >= s, where a sample within 1e-9 of a window's
+// width below s counts as on the edge (end - k width is not exact in floating point).
+std::size_t first_at(std::span<const double> strain, double s, double width) {
+  return static_cast<std::size_t>(std::lower_bound(strain.begin(), strain.end(), s - 1e-9 * width) - strain.begin());
+}
+
+// The sample edges of count windows of `width` strain aligned on the end of the series.
+std::vector<std::size_t> window_edges(std::span<const double> strain, std::size_t count, double width) {
+  const std::size_t n = strain.size();
+  const double end = strain[n - 1];
+  std::vector<std::size_t> edge(count + 1);
+  for (std::size_t k = 0; k <= count; ++k)
+    edge[k] = k == count ? n : first_at(strain, end - static_cast<double>(count - k) * width, width);
+  return edge;
+}
+
+// MSER on the batch means of x between the edges (White 1997; Franklin and White 2008): for
+// each truncation d, MSER(d) = sum_{i>d} (y_i - ybar_d)^2 / (B - d)^2; returns the d that
+// minimises it over the first half.
+std::size_t mser_truncation(std::span<const double> x, const std::vector<std::size_t>& bedge) {
+  const std::size_t n_batch = bedge.size() - 1;
+  std::vector<double> y(n_batch);
+  for (std::size_t k = 0; k < n_batch; ++k)
+    y[k] = bedge[k + 1] > bedge[k] ? mean(x.subspan(bedge[k], bedge[k + 1] - bedge[k])) : x[bedge[k]];
+  double sum = 0, sum2 = 0;  // of y[d..] accumulated from the end
+  std::vector<double> v(n_batch, INFINITY);
+  for (std::size_t d = n_batch; d-- > 0;) {
+    sum += y[d];
+    sum2 += y[d] * y[d];
+    const double m = static_cast<double>(n_batch - d);
+    if (m < 2) continue;
+    const double ss = std::max(0.0, sum2 - sum * sum / m);
+    v[d] = ss / (m * m);
+  }
+  // Searched over the first half only: near the end MSER(d) rests on a few batches and
+  // falls to 0 by chance (the statistic's known end effect).
+  std::size_t best = 0;
+  double best_v = INFINITY;
+  for (std::size_t d = 0; 2 * d <= n_batch; ++d)
+    if (v[d] < best_v) {
+      best_v = v[d];
+      best = d;
+    }
+  return best;
+}
+
+// The final window's and the blocks' means.
+void window_means(std::span<const double> strain, std::span<const double> n_C, std::span<const double> rho_EE,
+                  std::span<const double> shear_stress, const SteadyParams& p, SteadyResult& r) {
+  const std::size_t n = strain.size();
+  const double end = strain[n - 1];
+  const double w_from = end - p.window;
+  r.final_window_short = w_from < strain[0];
+  const std::size_t f0 = r.final_window_short ? 0 : first_at(strain, w_from, p.window);
+  r.final_nC = window_mean(strain, n_C, f0, n, p.batches);
+  r.final_rhoEE = window_mean(strain, rho_EE, f0, n, p.batches);
+  r.final_shear_stress = window_mean(strain, shear_stress, f0, n, p.batches);
+  const auto n_blocks = static_cast<std::size_t>(std::floor((end - strain[0]) / p.block + 1e-9));
+  const std::vector<std::size_t> edge = window_edges(strain, n_blocks, p.block);
+  for (std::size_t k = 0; k < n_blocks; ++k) {
+    r.blocks_nC.push_back(window_mean(strain, n_C, edge[k], edge[k + 1], p.batches));
+    r.blocks_rhoEE.push_back(window_mean(strain, rho_EE, edge[k], edge[k + 1], p.batches));
+  }
+}
+
+}  // namespace
+
 SteadyResult steady_state(std::span<const double> strain, std::span<const double> n_C,
                           std::span<const double> rho_EE, std::span<const double> shear_stress,
                           const SteadyParams& p) {
@@ -58,69 +127,15 @@ SteadyResult steady_state(std::span<const double> strain, std::span<const double
     r.reason = "fewer than two samples";
     return r;
   }
-  const double end = strain[n - 1];
-  // Index of the first sample with strain >= s.
-  // Index of the first sample with strain >= s, where a sample within 1e-9 of a window's
-  // width below s counts as on the edge (end - k width is not exact in floating point).
-  auto first_at = [&](double s, double width) {
-    return static_cast<std::size_t>(std::lower_bound(strain.begin(), strain.end(), s - 1e-9 * width) -
-                                    strain.begin());
-  };
-  // Final window.
-  const double w_from = end - p.window;
-  r.final_window_short = w_from < strain[0];
-  const std::size_t f0 = r.final_window_short ? 0 : first_at(w_from, p.window);
-  r.final_nC = window_mean(strain, n_C, f0, n, p.batches);
-  r.final_rhoEE = window_mean(strain, rho_EE, f0, n, p.batches);
-  r.final_shear_stress = window_mean(strain, shear_stress, f0, n, p.batches);
-  // Windows of `block` strain, aligned on the end of the series.
-  const auto n_blocks = static_cast<std::size_t>(std::floor((end - strain[0]) / p.block + 1e-9));
-  std::vector<std::size_t> edge(n_blocks + 1);
-  for (std::size_t k = 0; k <= n_blocks; ++k)
-    edge[k] = k == n_blocks ? n : first_at(end - static_cast<double>(n_blocks - k) * p.block, p.block);
-  for (std::size_t k = 0; k < n_blocks; ++k) {
-    r.blocks_nC.push_back(window_mean(strain, n_C, edge[k], edge[k + 1], p.batches));
-    r.blocks_rhoEE.push_back(window_mean(strain, rho_EE, edge[k], edge[k + 1], p.batches));
-  }
-  // MSER on batch means of `batch` strain, aligned on the end (White 1997; Franklin and
-  // White 2008): for each truncation d, MSER(d) = sum_{i>d} (y_i - ybar_d)^2 / (B - d)^2;
-  // the steady part starts after the d that minimises it, searched over the first half.
-  const auto n_batch = static_cast<std::size_t>(std::floor((end - strain[0]) / p.batch + 1e-9));
+  window_means(strain, n_C, rho_EE, shear_stress, p, r);
+  // The steady part starts after the later of the MSER truncations of n_C and rho_EE.
+  const auto n_batch = static_cast<std::size_t>(std::floor((strain[n - 1] - strain[0]) / p.batch + 1e-9));
   if (n_batch < 4) {
     r.reason = "shorter than four batches of " + exact_text(p.batch) + " strain";
     return r;
   }
-  std::vector<std::size_t> bedge(n_batch + 1);
-  for (std::size_t k = 0; k <= n_batch; ++k)
-    bedge[k] = k == n_batch ? n : first_at(end - static_cast<double>(n_batch - k) * p.batch, p.batch);
-  auto mser = [&](std::span<const double> x, double* score) {
-    std::vector<double> y(n_batch);
-    for (std::size_t k = 0; k < n_batch; ++k)
-      y[k] = bedge[k + 1] > bedge[k] ? mean(x.subspan(bedge[k], bedge[k + 1] - bedge[k])) : x[bedge[k]];
-    std::size_t best = 0;
-    double best_v = INFINITY;
-    double sum = 0, sum2 = 0;  // of y[d..] accumulated from the end
-    std::vector<double> v(n_batch, INFINITY);
-    for (std::size_t d = n_batch; d-- > 0;) {
-      sum += y[d];
-      sum2 += y[d] * y[d];
-      const double m = static_cast<double>(n_batch - d);
-      if (m < 2) continue;
-      const double ss = std::max(0.0, sum2 - sum * sum / m);
-      v[d] = ss / (m * m);
-    }
-    // Searched over the first half only: near the end MSER(d) rests on a few batches and
-    // falls to 0 by chance (the statistic's known end effect).
-    for (std::size_t d = 0; 2 * d <= n_batch; ++d)
-      if (v[d] < best_v) {
-        best_v = v[d];
-        best = d;
-      }
-    *score = best_v;
-    return best;
-  };
-  double s_n = 0, s_r = 0;
-  const std::size_t d_n = mser(n_C, &s_n), d_r = mser(rho_EE, &s_r);
+  const std::vector<std::size_t> bedge = window_edges(strain, n_batch, p.batch);
+  const std::size_t d_n = mser_truncation(n_C, bedge), d_r = mser_truncation(rho_EE, bedge);
   const std::size_t d = std::max(d_n, d_r);
   const double from = strain[bedge[d]];
   char text[256];

@@ -155,107 +155,128 @@ std::string dry_run_text(const Cli& cli) {
   return o.str();
 }
 
-RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RunSummary summary;
+namespace {
+
+// What run_simulation starts from: a new scene or a checkpoint, with its recorder.
+struct RunStart {
   Config c;
   std::string ini;
   std::unique_ptr<Engine> engine;
   std::unique_ptr<Recorder> rec;
   RunState rs;
-  bool generated;
-  Rng rng(0);
-  if (!cli.resume.empty()) {
-    const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
-    check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
-    c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &ini);
-    generated = c.start_file.empty();
-    engine = engine_from_checkpoint(ck, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact,
+  bool generated = false;
+  Rng rng{0};
+};
+
+void resume_start(const Cli& cli, RunStart& r) {
+  const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
+  check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
+  Config& c = r.c;
+  c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &r.ini);
+  r.generated = c.start_file.empty();
+  r.engine = engine_from_checkpoint(ck, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact,
                                     [&](Engine& e) {
                                       if (c.dt_auto) auto_dt_cap(c, e);  // refuses a bad dt_max before anything is written
                                       e.n_threads = c.threads;
                                       e.spin_us = c.spin_us;
                                     });
-    if (ck.dt > 0) engine->dt = ck.dt;  // the next step's (older checkpoints: set by the protocol's segment)
-    rng.set_state(ck.rng_state);
-    rs.segment = ck.stage;
-    rs.segment_step = ck.stage_step;
-    rs.strain = ck.strain;
-    rs.interval_left = ck.interval_steps_left;
-    rs.intervals_done = ck.intervals_done;
-    rs.audit.unpack(ck.accumulators);
-    std::unique_ptr<formats::RecordWriter> w;
-    if (c.sample_every > 0 || c.snapshot_every > 0) w = formats::RecordWriter::resume(c.output, ck.step);
-    rec = std::make_unique<Recorder>(c, std::move(w));
-  } else {
-    c = cli.config;
-    ini = cli.resolved_ini;
-    generated = c.start_file.empty();
-    rng = Rng(static_cast<std::uint64_t>(c.seed));
-    Scene s = generated ? generate_scene(c, rng) : scene_from_file(c);
-    engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
+  if (ck.dt > 0) r.engine->dt = ck.dt;  // the next step's (older checkpoints: set by the protocol's segment)
+  r.rng.set_state(ck.rng_state);
+  r.rs.segment = ck.stage;
+  r.rs.segment_step = ck.stage_step;
+  r.rs.strain = ck.strain;
+  r.rs.interval_left = ck.interval_steps_left;
+  r.rs.intervals_done = ck.intervals_done;
+  r.rs.audit.unpack(ck.accumulators);
+  std::unique_ptr<formats::RecordWriter> w;
+  if (c.sample_every > 0 || c.snapshot_every > 0) w = formats::RecordWriter::resume(c.output, ck.step);
+  r.rec = std::make_unique<Recorder>(c, std::move(w));
+}
+
+void fresh_start(const Cli& cli, RunStart& r) {
+  Config& c = r.c;
+  c = cli.config;
+  r.ini = cli.resolved_ini;
+  r.generated = c.start_file.empty();
+  r.rng = Rng(static_cast<std::uint64_t>(c.seed));
+  Scene s = r.generated ? generate_scene(c, r.rng) : scene_from_file(c);
+  r.engine = make_engine(std::move(s.p), s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio,
                          c.contact);
-    if (c.dt_auto) auto_dt_cap(c, *engine);  // refuses a dt_max past the limit before anything is written
-    engine->n_threads = c.threads;
-    engine->spin_us = c.spin_us;
-    engine->setup_forces();
-    std::unique_ptr<formats::RecordWriter> w;
-    if (c.sample_every > 0 || c.snapshot_every > 0)
-      w = std::make_unique<formats::RecordWriter>(c.output, make_header(c, ini, engine->p, engine->box));
-    rec = std::make_unique<Recorder>(c, std::move(w));
-    ContactSink sink;
-    if (rec->wants_snapshot(0)) {
-      StepTally t;
-      engine->collect_contacts(sink, t);
-    }
-    rec->after_step(*engine, rs.audit, kStageCompress, 0.0, 0.0, &sink);
-    if (c.progress_seconds > 0)
-      std::fprintf(stderr,
-                   "[generate] %zu mobile spheres, %zu wall spheres, Z0 = %.6g m (%.4f d), phi = %.4f (paper: wall "
-                   "spheres' halves count), phi_mobile = %.4f, gdot = %.4g 1/s%s\n",
-                   engine->p.n_mobile, engine->p.size() - engine->p.n_mobile, c.z0, c.z0 / c.d, c.phi_paper,
-                   c.phi_mobile, c.shear_rate,
-                   contact::Laws::uses_v_c(c.contact.model) ? (", Vc = " + num(c.contact.v_c, 4) + " m/s").c_str() : "");
+  Engine& e = *r.engine;
+  if (c.dt_auto) auto_dt_cap(c, e);  // refuses a dt_max past the limit before anything is written
+  e.n_threads = c.threads;
+  e.spin_us = c.spin_us;
+  e.setup_forces();
+  std::unique_ptr<formats::RecordWriter> w;
+  if (c.sample_every > 0 || c.snapshot_every > 0)
+    w = std::make_unique<formats::RecordWriter>(c.output, make_header(c, r.ini, e.p, e.box));
+  r.rec = std::make_unique<Recorder>(c, std::move(w));
+  ContactSink sink;
+  if (r.rec->wants_snapshot(0)) {
+    StepTally t;
+    e.collect_contacts(sink, t);
   }
-  const std::vector<Segment> segments = plan_segments(c, generated);
+  r.rec->after_step(e, r.rs.audit, kStageCompress, 0.0, 0.0, &sink);
+  if (c.progress_seconds > 0)
+    std::fprintf(stderr,
+                 "[generate] %zu mobile spheres, %zu wall spheres, Z0 = %.6g m (%.4f d), phi = %.4f (paper: wall "
+                 "spheres' halves count), phi_mobile = %.4f, gdot = %.4g 1/s%s\n",
+                 e.p.n_mobile, e.p.size() - e.p.n_mobile, c.z0, c.z0 / c.d, c.phi_paper, c.phi_mobile, c.shear_rate,
+                 contact::Laws::uses_v_c(c.contact.model) ? (", Vc = " + num(c.contact.v_c, 4) + " m/s").c_str() : "");
+}
+
+// The energy residuals of the final state.
+void final_balance(Engine& engine, const RunState& rs, RunSummary& summary) {
+  StepTally t;
+  ContactSink sink;
+  engine.collect_contacts(sink, t);
+  const StepTally keep = engine.tally;
+  engine.tally = t;
+  const Energies en = Recorder::energies(engine);
+  engine.tally = keep;
+  const AuditBalance b = balance(rs.audit, en);
+  summary.energy_residual = b.spec_residual;
+  summary.integration_residual = b.integration_residual;
+  summary.tangential_other = b.tangential_other;
+}
+
+}  // namespace
+
+RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunStart r;
+  if (!cli.resume.empty())
+    resume_start(cli, r);
+  else
+    fresh_start(cli, r);
+  const Config& c = r.c;
+  const std::vector<Segment> segments = plan_segments(c, r.generated);
   RunIo io;
-  io.config_text = ini;
+  io.config_text = r.ini;
   io.checkpoint_path = c.checkpoint;
   io.checkpoint_every = c.checkpoint_every;
   io.monitor_every = c.monitor_every;
   io.progress_seconds = c.progress_seconds;
-  io.rng = &rng;
+  io.rng = &r.rng;
   io.stop_after_segment = hooks.stop_after_segment;
   io.stop_at_step = hooks.stop_at_step;
-  const std::int64_t step0 = engine->step_count;
-  const double strain0 = rs.strain;
-  run_protocol(engine, segments, rs, *rec, io);
-  rec->flush();
-  summary.steps = engine->step_count - step0;
-  summary.strain = rs.strain - strain0;
+  const std::int64_t step0 = r.engine->step_count;
+  const double strain0 = r.rs.strain;
+  run_protocol(r.engine, segments, r.rs, *r.rec, io);
+  r.rec->flush();
+  RunSummary summary;
+  summary.steps = r.engine->step_count - step0;
+  summary.strain = r.rs.strain - strain0;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary.neighbour_builds = engine->list.n_builds();
-  summary.steps_one_thread = engine->steps_serial();
-  summary.steps_all_threads = engine->steps_parallel();
-  summary.shear_seconds = rs.shear_seconds;
-  summary.shear_strain = rs.shear_strain;
+  summary.neighbour_builds = r.engine->list.n_builds();
+  summary.steps_one_thread = r.engine->steps_serial();
+  summary.steps_all_threads = r.engine->steps_parallel();
+  summary.shear_seconds = r.rs.shear_seconds;
+  summary.shear_strain = r.rs.shear_strain;
   summary.config = c;
-  summary.shear_samples = rs.audit.shear_samples;
-  summary.shear_samples_fast = rs.audit.shear_samples_fast;
-  // Energy residual of the final state.
-  {
-    StepTally t;
-    ContactSink sink;
-    engine->collect_contacts(sink, t);
-    const StepTally keep = engine->tally;
-    engine->tally = t;
-    const Energies en = Recorder::energies(*engine);
-    engine->tally = keep;
-    const AuditBalance b = balance(rs.audit, en);
-    summary.energy_residual = b.spec_residual;
-    summary.integration_residual = b.integration_residual;
-    summary.tangential_other = b.tangential_other;
-  }
+  summary.shear_samples = r.rs.audit.shear_samples;
+  summary.shear_samples_fast = r.rs.audit.shear_samples_fast;
+  final_balance(*r.engine, r.rs, summary);
   return summary;
 }
 

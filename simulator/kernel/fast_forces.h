@@ -111,6 +111,35 @@ struct ThreadPlan {
 inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
 inline double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
 
+// v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n, for one pair of the pass.
+__attribute__((always_inline)) inline void slip_velocity(double nx, double ny, double nz, double ri, double rj,
+                                                         const double* wa, const double* wb, double vrx, double vry,
+                                                         double vrz, double& vtx, double& vty, double& vtz) {
+  const double ox = ri * wa[0] + rj * wb[0], oy = ri * wa[1] + rj * wb[1], oz = ri * wa[2] + rj * wb[2];
+  const double vcx = vrx - (oy * nz - oz * ny);
+  const double vcy = vry - (oz * nx - ox * nz);
+  const double vcz = vrz - (ox * ny - oy * nx);
+  const double vcn = vcx * nx + vcy * ny + vcz * nz;
+  vtx = vcx - vcn * nx;
+  vty = vcy - vcn * ny;
+  vtz = vcz - vcn * nz;
+}
+
+// A pair's record row: the normal, the normal force, its damping part and the tangential
+// force, all 0 for a pair apart.
+__attribute__((always_inline)) inline void store_pair_record(double* __restrict rk, bool touch, double nx, double ny,
+                                                             double nz, double f_n, double f_el, double ftx,
+                                                             double fty, double ftz) {
+  rk[PairTable::kNx] = touch ? nx : 0.0;
+  rk[PairTable::kNy] = touch ? ny : 0.0;
+  rk[PairTable::kNz] = touch ? nz : 0.0;
+  rk[PairTable::kFn] = touch ? f_n : 0.0;
+  rk[PairTable::kFd] = touch ? f_n - f_el : 0.0;
+  rk[PairTable::kFtx] = touch ? ftx : 0.0;
+  rk[PairTable::kFty] = touch ? fty : 0.0;
+  rk[PairTable::kFtz] = touch ? ftz : 0.0;
+}
+
 // The pair pass over pairs [k0, k1). dt_history: dt in a step, 0 for the set-up evaluation.
 // The new histories go to pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
 template <bool kTally, bool kPowerOne, class Law>
@@ -165,13 +194,8 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     double ftx = 0, fty = 0, ftz = 0, mu = 0, e_fric = 0;
     bool capped = false;
     if constexpr (Law::has_history) {
-      // v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n
-      const double ox = ri * w[a] + rj * w[b], oy = ri * w[a + 1] + rj * w[b + 1], oz = ri * w[a + 2] + rj * w[b + 2];
-      const double vcx = vrx - (oy * nz - oz * ny);
-      const double vcy = vry - (oz * nx - ox * nz);
-      const double vcz = vrz - (ox * ny - oy * nx);
-      const double vcn = vcx * nx + vcy * ny + vcz * nz;
-      const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny, vtz = vcz - vcn * nz;
+      double vtx, vty, vtz;
+      slip_velocity(nx, ny, nz, ri, rj, w + a, w + b, vrx, vry, vrz, vtx, vty, vtz);
       double xix = xi[3 * k], xiy = xi[3 * k + 1], xiz = xi[3 * k + 2];
       law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, std::abs(f_n), vtx, vty, vtz, dt_history, xix, xiy, xiz, ftx, fty,
                                   ftz, mu, capped, e_fric);
@@ -179,15 +203,7 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
       xi_out[3 * k + 1] = touch ? xiy : 0.0;
       xi_out[3 * k + 2] = touch ? xiz : 0.0;
     }
-    double* __restrict rk = rec + PairTable::kFields * k;
-    rk[PairTable::kNx] = touch ? nx : 0.0;
-    rk[PairTable::kNy] = touch ? ny : 0.0;
-    rk[PairTable::kNz] = touch ? nz : 0.0;
-    rk[PairTable::kFn] = touch ? f_n : 0.0;
-    rk[PairTable::kFd] = touch ? f_n - f_el : 0.0;
-    rk[PairTable::kFtx] = touch ? ftx : 0.0;
-    rk[PairTable::kFty] = touch ? fty : 0.0;
-    rk[PairTable::kFtz] = touch ? ftz : 0.0;
+    store_pair_record(rec + PairTable::kFields * k, touch, nx, ny, nz, f_n, f_el, ftx, fty, ftz);
     o_sq[k] = sqrt_dr;
     o_ratio[k] = delta / (ri < rj ? ri : rj);
     o_ef[k] = touch ? e_fric : 0.0;
@@ -256,6 +272,33 @@ void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& 
     pair_loop_isa<kTally, false>(law, p, list, pt, dt_history, k0, k1);
 }
 
+// A touching pair's share of the statistics-step sums (pair k of the pass, i < j).
+template <class Law>
+__attribute__((always_inline)) inline void tally_contact(const Law& law, const PairTable& pt, std::uint32_t k,
+                                                         const Vec3* xi, std::size_t n_mob, StepTally& t) {
+  const double sq = pt.row(PairTable::kSqrtDr)[k];
+  const double flags = pt.row(PairTable::kFlags)[k];
+  ++t.n_contacts;
+  t.n_wall_contacts += (pt.j[k] >= n_mob);
+  t.n_sliding += static_cast<std::int64_t>(flags) & 1;
+  t.sum_e_n += law.normal.energy(sq, pt.row(PairTable::kDelta)[k]);
+  t.sum_mu += pt.row(PairTable::kMu)[k];
+  if constexpr (Law::has_history) t.sum_e_t += law.tangential.energy(sq, xi[k].squaredNorm());
+}
+
+// The second half-kick of sphere a (when it moves and its forces are finite) and its share of
+// the damping and tangential powers.
+__attribute__((always_inline)) inline void kick_and_powers(Particles& p, std::size_t a, bool kick, double h,
+                                                           const Vec3& f, const Vec3& t, const Vec3& fdv,
+                                                           const Vec3& ftv, BlockSums& s) {
+  if (kick) {
+    p.v[a] += (h * p.inv_mass[a]) * f;
+    p.w[a] += (h * p.inv_inertia[a]) * t;
+  }
+  s.p_damp += fdv.dot(p.v[a]);
+  s.p_tang += ftv.dot(p.v[a]) + t.dot(p.w[a]);
+}
+
 // The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:
 // they are the wall loads), with kKick the second half-kick and the audit powers, and the
 // block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij).
@@ -268,8 +311,6 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
   const double* ratio = pt.row(PairTable::kRatio);
   const double* ef = pt.row(PairTable::kEFriction);
   const double* flags = pt.row(PairTable::kFlags);
-  const double* mu = pt.row(PairTable::kMu);
-  const double* dl = pt.row(PairTable::kDelta);
   const Vec3* xi = Law::has_history ? list.m_xi.data() : nullptr;
   const double h = 0.5 * dt;
   const std::size_t n_mob = p.n_mobile;
@@ -314,14 +355,7 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
         }
         if constexpr (kTally) {
           ssum += sq[k];
-          if (sq[k] > 0.0) {
-            ++s.tally.n_contacts;
-            s.tally.n_wall_contacts += (pt.j[k] >= n_mob);
-            s.tally.n_sliding += static_cast<std::int64_t>(flags[k]) & 1;
-            s.tally.sum_e_n += law.normal.energy(sq[k], dl[k]);
-            s.tally.sum_mu += mu[k];
-            if constexpr (Law::has_history) s.tally.sum_e_t += law.tangential.energy(sq[k], xi[k].squaredNorm());
-          }
+          if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
         }
       }
       f += fo;
@@ -340,14 +374,7 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
     p.f_damp[a] = fdv;
     p.f_tang[a] = ftv;
     if constexpr (kTally) s_sum[a] = ssum;
-    if constexpr (kKick) {
-      if (a < n_mob && ok) {
-        p.v[a] += (h * p.inv_mass[a]) * f;
-        p.w[a] += (h * p.inv_inertia[a]) * t;
-      }
-      s.p_damp += fdv.dot(p.v[a]);
-      s.p_tang += ftv.dot(p.v[a]) + t.dot(p.w[a]);
-    }
+    if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f, t, fdv, ftv, s);
   }
   out = s;
 }

@@ -41,6 +41,20 @@ struct StepTally {
 // Every contact of a snapshot step, flat (3-vectors row-major): the record's contact rows.
 using ContactSink = formats::ContactRows;
 
+// A touching pair's share of the statistics-step sums, and its row in the sink if there is one.
+template <class Law>
+void tally_reference_contact(const Law& law, const contact::Geometry& g, const contact::Result& res, const Vec3& xi,
+                             std::size_t i, std::uint32_t j, std::size_t n_mob, StepTally& tally, ContactSink* sink) {
+  const double e_n = law.normal.energy(g);
+  ++tally.n_contacts;
+  tally.n_wall_contacts += (j >= n_mob);
+  tally.n_sliding += res.sliding;
+  tally.sum_e_n += e_n;
+  tally.sum_mu += res.mu;
+  if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi);
+  if (sink) sink->add(static_cast<std::int64_t>(i), j, g.delta, res.f_n, res.f_t.data(), xi.data(), e_n, res.sliding);
+}
+
 // The pairs of mobile spheres [i_begin, i_end), adding into f and t (the particles' own arrays,
 // or one thread's buffers). dt_history is the step used for the spring increment: dt in a
 // step, 0 for the set-up evaluation (as LAMMPS's setup leaves histories untouched).
@@ -114,14 +128,7 @@ void pair_forces(const Law& law, const Particles& p, VerletList& list, double dt
         // contact are both proportional to sqrt(delta R_ij))
         s_sum[i] += g.sqrt_dr;
         s_sum[j] += g.sqrt_dr;
-        const double e_n = law.normal.energy(g);
-        ++tally.n_contacts;
-        tally.n_wall_contacts += (j >= n_mob);
-        tally.n_sliding += res.sliding;
-        tally.sum_e_n += e_n;
-        tally.sum_mu += res.mu;
-        if constexpr (Law::has_history) tally.sum_e_t += law.tangential.energy(g, xi);
-        if (sink) sink->add(static_cast<std::int64_t>(i), j, g.delta, res.f_n, res.f_t.data(), xi.data(), e_n, res.sliding);
+        tally_reference_contact(law, g, res, xi, i, j, n_mob, tally, sink);
       }
     }
     f[i] += fi;

@@ -20,43 +20,69 @@ bool VerletList::needs_rebuild(const Particles& p) const {
   return false;
 }
 
-void VerletList::build(const Particles& p, const Box& box) {
-  const std::size_t n = p.size();
-  const std::size_t n_mob = p.n_mobile;
-  double r_max = 0, z_min = 0, z_max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    r_max = std::max(r_max, p.radius[i]);
-    z_min = (i == 0) ? p.x[i].z() : std::min(z_min, p.x[i].z());
-    z_max = (i == 0) ? p.x[i].z() : std::max(z_max, p.x[i].z());
-  }
-  const double cut = 2 * r_max + m_skin;
-  if (box.lx < 2 * cut || box.ly < 2 * cut)
-    throw std::invalid_argument("box spans must exceed twice the neighbour cut-off " + std::to_string(2 * cut) +
-                                " m (got " + std::to_string(box.lx) + " x " + std::to_string(box.ly) + ")");
-  const int nx = std::max(1, static_cast<int>(box.lx / cut));
-  const int ny = std::max(1, static_cast<int>(box.ly / cut));
-  const int nz = std::max(1, static_cast<int>((z_max - z_min) / cut) + 1);
-  const double cwx = box.lx / nx, cwy = box.ly / ny;
+namespace {
 
-  // Counting sort of all spheres into cells.
-  std::vector<int> cell_of(n);
-  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xw = p.x[i].x() - box.lx * std::floor(p.x[i].x() / box.lx);
-    const double yw = p.x[i].y() - box.ly * std::floor(p.x[i].y() / box.ly);
-    const int cx = std::min(static_cast<int>(xw / cwx), nx - 1);
-    const int cy = std::min(static_cast<int>(yw / cwy), ny - 1);
-    const int cz = std::min(static_cast<int>((p.x[i].z() - z_min) / cut), nz - 1);
-    cell_of[i] = (cz * ny + cy) * nx + cx;
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
-  std::vector<std::uint32_t> items(n);
-  {
+// All spheres binned by a counting sort into cells at least `cut` wide (periodic in x and y,
+// bounded in z by the spheres' own extent).
+struct CellBins {
+  int nx = 1, ny = 1, nz = 1;
+  std::vector<int> cell_of;                // per sphere
+  std::vector<std::uint32_t> cell_start;   // per cell, and one past the last
+  std::vector<std::uint32_t> items;        // spheres in cell order
+
+  CellBins(const Particles& p, const Box& box, double skin) {
+    const std::size_t n = p.size();
+    double r_max = 0, z_min = 0, z_max = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      r_max = std::max(r_max, p.radius[i]);
+      z_min = (i == 0) ? p.x[i].z() : std::min(z_min, p.x[i].z());
+      z_max = (i == 0) ? p.x[i].z() : std::max(z_max, p.x[i].z());
+    }
+    const double cut = 2 * r_max + skin;
+    if (box.lx < 2 * cut || box.ly < 2 * cut)
+      throw std::invalid_argument("box spans must exceed twice the neighbour cut-off " + std::to_string(2 * cut) +
+                                  " m (got " + std::to_string(box.lx) + " x " + std::to_string(box.ly) + ")");
+    nx = std::max(1, static_cast<int>(box.lx / cut));
+    ny = std::max(1, static_cast<int>(box.ly / cut));
+    nz = std::max(1, static_cast<int>((z_max - z_min) / cut) + 1);
+    const double cwx = box.lx / nx, cwy = box.ly / ny;
+    cell_of.resize(n);
+    cell_start.assign(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xw = p.x[i].x() - box.lx * std::floor(p.x[i].x() / box.lx);
+      const double yw = p.x[i].y() - box.ly * std::floor(p.x[i].y() / box.ly);
+      const int cx = std::min(static_cast<int>(xw / cwx), nx - 1);
+      const int cy = std::min(static_cast<int>(yw / cwy), ny - 1);
+      const int cz = std::min(static_cast<int>((p.x[i].z() - z_min) / cut), nz - 1);
+      cell_of[i] = (cz * ny + cy) * nx + cx;
+      ++cell_start[cell_of[i] + 1];
+    }
+    for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+    items.resize(n);
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
 
+  // The distinct cells around cell c (periodic images of a narrow box counted once), sorted.
+  void stencil(int c, std::vector<int>& out) const {
+    const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    out.clear();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int zz = cz + dz;
+      if (zz < 0 || zz >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) out.push_back((zz * ny + (cy + dy + ny) % ny) * nx + (cx + dx + nx) % nx);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+};
+
+}  // namespace
+
+void VerletList::build(const Particles& p, const Box& box) {
+  const std::size_t n_mob = p.n_mobile;
+  const CellBins bins(p, box, m_skin);
   std::swap(m_old_begin, m_begin);
   std::swap(m_old_j, m_j);
   std::swap(m_old_xi, m_xi);
@@ -69,22 +95,11 @@ void VerletList::build(const Particles& p, const Box& box) {
   std::vector<std::pair<std::uint32_t, Vec3>> cand;
   std::vector<int> stencil;
   for (std::size_t i = 0; i < n_mob; ++i) {
-    const int c = cell_of[i];
-    const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
-    stencil.clear();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int zz = cz + dz;
-      if (zz < 0 || zz >= nz) continue;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          stencil.push_back((zz * ny + (cy + dy + ny) % ny) * nx + (cx + dx + nx) % nx);
-    }
-    std::sort(stencil.begin(), stencil.end());
-    stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
+    bins.stencil(bins.cell_of[i], stencil);
     cand.clear();
     for (int sc : stencil)
-      for (std::uint32_t k = cell_start[sc]; k < cell_start[sc + 1]; ++k) {
-        const std::uint32_t j = items[k];
+      for (std::uint32_t k = bins.cell_start[sc]; k < bins.cell_start[sc + 1]; ++k) {
+        const std::uint32_t j = bins.items[k];
         if (j <= i) continue;
         Vec3 d = p.x[i] - p.x[j];
         const Vec3 s(-box.lx * std::round(d.x() / box.lx), -box.ly * std::round(d.y() / box.ly), 0.0);

@@ -35,13 +35,8 @@ void add_walls(Particles& p, const Config& c, double top_z) {
       }
 }
 
-}  // namespace
-
-Scene generate_scene(const Config& c, Rng& rng) {
-  Scene s;
-  s.box = {c.box_x, c.box_y};
-  const double z_init = c.z0 * c.phi_mobile / c.phi_init;
-  Particles& p = s.p;
+// The mobile spheres, small ones first, without positions.
+void add_mobile_spheres(Particles& p, const Config& c) {
   const std::size_t n = static_cast<std::size_t>(c.n_small + c.n_large);
   p.n_mobile = n;
   p.x.resize(n);
@@ -52,16 +47,59 @@ Scene generate_scene(const Config& c, Rng& rng) {
     p.radius.push_back((small ? 0.45 : 0.55) * c.d);
     p.mass.push_back(c.mass);
   }
-  // Random sequential addition on a cell grid, large spheres first.
-  const double cell = 1.1 * c.d;
-  const int gx = std::max(1, static_cast<int>(c.box_x / cell)), gy = std::max(1, static_cast<int>(c.box_y / cell));
-  const int gz = std::max(1, static_cast<int>(z_init / cell));
-  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(gx) * gy * gz);
-  auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
-    cx = std::min(gx - 1, static_cast<int>(x.x() / (c.box_x / gx)));
-    cy = std::min(gy - 1, static_cast<int>(x.y() / (c.box_y / gy)));
-    cz = std::clamp(static_cast<int>(x.z() / (z_init / gz)), 0, gz - 1);
-  };
+}
+
+// The spheres placed so far, binned in cells of 1.1 d (periodic in x and y): a new sphere
+// needs to look at the 27 cells around its own.
+struct PlacementGrid {
+  double box_x, box_y, z_top;
+  int gx, gy, gz;
+  std::vector<std::vector<std::size_t>> cells;
+
+  PlacementGrid(const Config& c, double z_init)
+      : box_x(c.box_x), box_y(c.box_y), z_top(z_init),
+        gx(std::max(1, static_cast<int>(c.box_x / (1.1 * c.d)))),
+        gy(std::max(1, static_cast<int>(c.box_y / (1.1 * c.d)))),
+        gz(std::max(1, static_cast<int>(z_init / (1.1 * c.d)))),
+        cells(static_cast<std::size_t>(gx) * gy * gz) {}
+
+  std::size_t cell_of(const Vec3& x, int& cx, int& cy, int& cz) const {
+    cx = std::min(gx - 1, static_cast<int>(x.x() / (box_x / gx)));
+    cy = std::min(gy - 1, static_cast<int>(x.y() / (box_y / gy)));
+    cz = std::clamp(static_cast<int>(x.z() / (z_top / gz)), 0, gz - 1);
+    return (static_cast<std::size_t>(cz) * gy + cy) * gx + cx;
+  }
+  // True when a sphere of radius r at x overlaps none placed (touching counts as overlap).
+  bool free(const Vec3& x, double r, const Particles& p) const {
+    int cx, cy, cz;
+    cell_of(x, cx, cy, cz);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int zz = cz + dz;
+      if (zz < 0 || zz >= gz) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = (cx + dx + gx) % gx, yy = (cy + dy + gy) % gy;
+          for (std::size_t j : cells[(static_cast<std::size_t>(zz) * gy + yy) * gx + xx]) {
+            Vec3 dd = x - p.x[j];
+            dd.x() -= box_x * std::round(dd.x() / box_x);
+            dd.y() -= box_y * std::round(dd.y() / box_y);
+            const double rr = r + p.radius[j];
+            if (dd.squaredNorm() <= rr * rr) return false;
+          }
+        }
+    }
+    return true;
+  }
+  void add(const Vec3& x, std::size_t i) {
+    int cx, cy, cz;
+    cells[cell_of(x, cx, cy, cz)].push_back(i);
+  }
+};
+
+// Random sequential addition between the walls at z_init, large spheres first.
+void place_randomly(Particles& p, const Config& c, double z_init, Rng& rng) {
+  const std::size_t n = p.n_mobile;
+  PlacementGrid grid(c, z_init);
   const int max_tries = 100000;
   for (std::size_t step = 0; step < n; ++step) {
     const std::size_t i = n - 1 - step;  // large spheres sit at the end
@@ -70,30 +108,9 @@ Scene generate_scene(const Config& c, Rng& rng) {
     bool placed = false;
     for (int attempt = 0; attempt < max_tries && !placed; ++attempt) {
       const Vec3 x(rng.uniform() * c.box_x, rng.uniform() * c.box_y, z_lo + rng.uniform() * (z_hi - z_lo));
-      int cx, cy, cz;
-      cell_index(x, cx, cy, cz);
-      bool free = true;
-      for (int dz = -1; dz <= 1 && free; ++dz) {
-        const int zz = cz + dz;
-        if (zz < 0 || zz >= gz) continue;
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dx = -1; dx <= 1 && free; ++dx) {
-            const int xx = (cx + dx + gx) % gx, yy = (cy + dy + gy) % gy;
-            for (std::size_t j : grid[(static_cast<std::size_t>(zz) * gy + yy) * gx + xx]) {
-              Vec3 dd = x - p.x[j];
-              dd.x() -= c.box_x * std::round(dd.x() / c.box_x);
-              dd.y() -= c.box_y * std::round(dd.y() / c.box_y);
-              const double rr = r + p.radius[j];
-              if (dd.squaredNorm() <= rr * rr) {
-                free = false;
-                break;
-              }
-            }
-          }
-      }
-      if (free) {
+      if (grid.free(x, r, p)) {
         p.x[i] = x;
-        grid[(static_cast<std::size_t>(cz) * gy + cy) * gx + cx].push_back(i);
+        grid.add(x, i);
         placed = true;
       }
     }
@@ -102,22 +119,35 @@ Scene generate_scene(const Config& c, Rng& rng) {
                                   " is too dense for random placement (sphere " + std::to_string(step + 1) + " of " +
                                   std::to_string(n) + " found no free spot); use a smaller value");
   }
-  // Number the spheres along z (ids follow): neighbours then have nearby indices, which keeps
-  // each thread's spheres and pairs in its own core's cache (simulator/kernel/fast_forces.h).
-  {
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a].z() < p.x[b].z(); });
-    const Particles q = p;
-    for (std::size_t k = 0; k < n; ++k) {
-      p.x[k] = q.x[order[k]];
-      p.type[k] = q.type[order[k]];
-      p.radius[k] = q.radius[order[k]];
-      p.mass[k] = q.mass[order[k]];
-    }
+}
+
+// Numbers the mobile spheres along z (ids follow): neighbours then have nearby indices, which
+// keeps each thread's spheres and pairs in its own core's cache (simulator/kernel/fast_forces.h).
+void order_along_z(Particles& p) {
+  const std::size_t n = p.n_mobile;
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a].z() < p.x[b].z(); });
+  const Particles q = p;
+  for (std::size_t k = 0; k < n; ++k) {
+    p.x[k] = q.x[order[k]];
+    p.type[k] = q.type[order[k]];
+    p.radius[k] = q.radius[order[k]];
+    p.mass[k] = q.mass[order[k]];
   }
-  add_walls(p, c, z_init);
-  finish_particles(p);
+}
+
+}  // namespace
+
+Scene generate_scene(const Config& c, Rng& rng) {
+  Scene s;
+  s.box = {c.box_x, c.box_y};
+  const double z_init = c.z0 * c.phi_mobile / c.phi_init;
+  add_mobile_spheres(s.p, c);
+  place_randomly(s.p, c, z_init, rng);
+  order_along_z(s.p);
+  add_walls(s.p, c, z_init);
+  finish_particles(s.p);
   s.walls.top_z = z_init;
   return s;
 }
