@@ -4,6 +4,7 @@
 #include <cstring>
 #include <cerrno>
 #include <filesystem>
+#include <type_traits>
 
 #include "formats/h5.h"
 
@@ -30,6 +31,24 @@ std::vector<hsize_t> expected_dims(Shape s, const Sizes& z) {
 const char* scalar_name(CheckpointScalar k) { return kCheckpointScalars[k].name; }
 const char* optional_name(CheckpointOptionalScalar k) { return kCheckpointOptionalScalars[k].name; }
 
+// Calls f(dataset, name, array) for every array of a checkpoint, in kCheckpointDatasets order.
+template <class Data, class F>
+void for_each_array(Data& c, F&& f) {
+  f(kCkId, "id", c.id);
+  f(kCkType, "type", c.type);
+  f(kCkRadius, "radius", c.radius);
+  f(kCkMass, "mass", c.mass);
+  f(kCkPosition, "position", c.position);
+  f(kCkVelocity, "velocity", c.velocity);
+  f(kCkSpin, "spin", c.spin);
+  f(kCkForce, "force", c.force);
+  f(kCkTorque, "torque", c.torque);
+  f(kCkHistI, "hist_i", c.hist_i);
+  f(kCkHistJ, "hist_j", c.hist_j);
+  f(kCkHistXi, "hist_xi", c.hist_xi);
+  f(kCkAccumulators, "accumulators", c.accumulators);
+}
+
 void check_sizes(const std::string& path, const CheckpointData& c) {
   const std::size_t n = c.id.size(), h = c.hist_i.size();
   auto need = [&](const char* name, std::size_t got, std::size_t want, const char* rule) {
@@ -37,16 +56,15 @@ void check_sizes(const std::string& path, const CheckpointData& c) {
       throw FormatError(path + ": checkpoint: " + name + " has " + std::to_string(got) + " values, expected " +
                         std::to_string(want) + " (" + rule + ")");
   };
-  need("type", c.type.size(), n, "N = size of id");
-  need("radius", c.radius.size(), n, "N = size of id");
-  need("mass", c.mass.size(), n, "N = size of id");
-  need("position", c.position.size(), 3 * n, "3 N");
-  need("velocity", c.velocity.size(), 3 * n, "3 N");
-  need("spin", c.spin.size(), 3 * n, "3 N");
-  need("force", c.force.size(), 3 * n, "3 N");
-  need("torque", c.torque.size(), 3 * n, "3 N");
-  need("hist_j", c.hist_j.size(), h, "H = size of hist_i");
-  need("hist_xi", c.hist_xi.size(), 3 * h, "3 H");
+  for_each_array(c, [&](CheckpointDataset k, const char* name, const auto& v) {
+    switch (kCheckpointDatasets[k].shape) {
+      case Shape::kN: return need(name, v.size(), n, "N = size of id");
+      case Shape::kN3: return need(name, v.size(), 3 * n, "3 N");
+      case Shape::kH: return need(name, v.size(), h, "H = size of hist_i");
+      case Shape::kH3: return need(name, v.size(), 3 * h, "3 H");
+      default: return;  // the accumulators: any length
+    }
+  });
   if (c.n_mobile < 0 || static_cast<std::size_t>(c.n_mobile) > n)
     throw FormatError(path + ": checkpoint: n_mobile must be in [0, " + std::to_string(n) + "] (got " +
                       std::to_string(c.n_mobile) + ")");
@@ -98,19 +116,7 @@ void write_file(const std::string& tmp, const CheckpointData& c) {
   f.set_double_attr(optional_name(kCkDt), c.dt);
   f.set_int_attr(optional_name(kCkIntervalLeft), c.interval_steps_left, DType::kInt64);
   f.set_int_attr(optional_name(kCkIntervalsDone), c.intervals_done, DType::kInt64);
-  put(f, kCkId, c.id, z);
-  put(f, kCkType, c.type, z);
-  put(f, kCkRadius, c.radius, z);
-  put(f, kCkMass, c.mass, z);
-  put(f, kCkPosition, c.position, z);
-  put(f, kCkVelocity, c.velocity, z);
-  put(f, kCkSpin, c.spin, z);
-  put(f, kCkForce, c.force, z);
-  put(f, kCkTorque, c.torque, z);
-  put(f, kCkHistI, c.hist_i, z);
-  put(f, kCkHistJ, c.hist_j, z);
-  put(f, kCkHistXi, c.hist_xi, z);
-  put(f, kCkAccumulators, c.accumulators, z);
+  for_each_array(c, [&](CheckpointDataset k, const char*, const auto& v) { put(f, k, v, z); });
   f.flush();
   f.close();
 }
@@ -193,19 +199,9 @@ CheckpointData read_checkpoint(const std::string& path) {
     if (dims.size() != 1) acc.fail("shape " + h5::dims_text(dims) + ", expected (A)");
     z.a = dims[0];
   }
-  c.id = get<std::int64_t>(f, kCkId, z);
-  c.type = get<std::int32_t>(f, kCkType, z);
-  c.radius = get<double>(f, kCkRadius, z);
-  c.mass = get<double>(f, kCkMass, z);
-  c.position = get<double>(f, kCkPosition, z);
-  c.velocity = get<double>(f, kCkVelocity, z);
-  c.spin = get<double>(f, kCkSpin, z);
-  c.force = get<double>(f, kCkForce, z);
-  c.torque = get<double>(f, kCkTorque, z);
-  c.hist_i = get<std::int64_t>(f, kCkHistI, z);
-  c.hist_j = get<std::int64_t>(f, kCkHistJ, z);
-  c.hist_xi = get<double>(f, kCkHistXi, z);
-  c.accumulators = get<double>(f, kCkAccumulators, z);
+  for_each_array(c, [&](CheckpointDataset k, const char*, auto& v) {
+    v = get<typename std::decay_t<decltype(v)>::value_type>(f, k, z);
+  });
   return c;
 }
 

@@ -5,7 +5,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(cmake g++ make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libboost-program-options-dev
           libfftw3-dev libssl-dev nlohmann-json3-dev libgtest-dev libgmock-dev python3-h5py python3-numpy
-          python3-matplotlib python3-ase lammps libplfit-dev plfit snakemake slurm-wlm munge)
+          python3-matplotlib python3-ase universal-ctags lammps libplfit-dev plfit snakemake slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

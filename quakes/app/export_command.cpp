@@ -89,14 +89,8 @@ class OutputDir {
 
 ExportEvent export_event(const formats::CatalogEvent& e, std::size_t k) {
   ExportEvent ev;
+  static_cast<formats::CatalogEvent&>(ev) = e;
   ev.index = k;
-  ev.type = e.type;
-  ev.step_minus = e.step_minus;
-  ev.step_plus = e.step_plus;
-  ev.t_minus = e.t_minus;
-  ev.t_plus = e.t_plus;
-  ev.strain_minus = e.strain_minus;
-  ev.strain_plus = e.strain_plus;
   return ev;
 }
 

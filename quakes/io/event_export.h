@@ -33,16 +33,14 @@
 #include <string>
 #include <vector>
 
+#include "formats/catalog.h"
 #include "formats/record.h"
 
 namespace quakes {
 
 // The event a set of frames shows, as the catalog lists it.
-struct ExportEvent {
+struct ExportEvent : formats::CatalogEvent {
   std::size_t index = 0;  // row of the catalog (and of `quakes detect`), from 0
-  std::int32_t type = 0;  // 1 = Type-I, 2 = Type-II
-  std::int64_t step_minus = 0, step_plus = 0;
-  double t_minus = 0, t_plus = 0, strain_minus = 0, strain_plus = 0;
 };
 
 // One snapshot of the event, ready to format.

@@ -272,6 +272,29 @@ void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& 
     pair_loop_isa<kTally, false>(law, p, list, pt, dt_history, k0, k1);
 }
 
+// Pair record r's force, damping force, torque and tangential force on one of its spheres (of
+// radius ra): added for sphere i (kOnI), subtracted for sphere j, the torque added for both.
+template <bool kOnI, bool kHistory>
+__attribute__((always_inline)) inline void add_pair_forces(const double* r, double ra, Vec3& f, Vec3& fd, Vec3& t,
+                                                           Vec3& ftv) {
+  const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
+  const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
+  if constexpr (kOnI) {
+    f += r[PairTable::kFn] * n + ft;
+    fd += r[PairTable::kFd] * n;
+  } else {
+    f -= r[PairTable::kFn] * n + ft;
+    fd -= r[PairTable::kFd] * n;
+  }
+  if constexpr (kHistory) {
+    t += ra * (-n.cross(ft));
+    if constexpr (kOnI)
+      ftv += ft;
+    else
+      ftv -= ft;
+  }
+}
+
 // A touching pair's share of the statistics-step sums (pair k of the pass, i < j).
 template <class Law>
 __attribute__((always_inline)) inline void tally_contact(const Law& law, const PairTable& pt, std::uint32_t k,
@@ -321,30 +344,14 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
     double ssum = 0;
     for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
       const std::uint32_t k = pt.j_pairs[u];
-      const double* r = rec + PairTable::kFields * k;
-      const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
-      const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
-      f -= r[PairTable::kFn] * n + ft;
-      fdv -= r[PairTable::kFd] * n;
-      if constexpr (Law::has_history) {
-        t += ra * (-n.cross(ft));
-        ftv -= ft;
-      }
+      add_pair_forces<false, Law::has_history>(rec + PairTable::kFields * k, ra, f, fdv, t, ftv);
       if constexpr (kTally) ssum += sq[k];
     }
     if (a < n_mob) {
       // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
       Vec3 fo = Vec3::Zero(), to = Vec3::Zero(), fdo = Vec3::Zero(), fto = Vec3::Zero();
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
-        const double* r = rec + PairTable::kFields * k;
-        const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
-        const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
-        fo += r[PairTable::kFn] * n + ft;
-        fdo += r[PairTable::kFd] * n;
-        if constexpr (Law::has_history) {
-          to += ra * (-n.cross(ft));
-          fto += ft;
-        }
+        add_pair_forces<true, Law::has_history>(rec + PairTable::kFields * k, ra, fo, fdo, to, fto);
         s.tally.e_friction += ef[k];
         s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
         s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);

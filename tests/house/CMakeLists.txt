@@ -1,4 +1,8 @@
-# The shape of the code: no include cycle between directories (the command is the test).
+# The shape of the code (each command is the test): no include cycle between directories.
 add_test(NAME House.NoIncludeCycleBetweenDirectories
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(House.NoIncludeCycleBetweenDirectories PROPERTIES SKIP_RETURN_CODE 77)
+# No source file over 500 lines, no function over 80 (needs Universal Ctags; skipped without).
+add_test(NAME House.NoFileOver500LinesNoFunctionOver80
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sizes.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(House.NoFileOver500LinesNoFunctionOver80 PROPERTIES SKIP_RETURN_CODE 77)
