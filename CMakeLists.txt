@@ -83,6 +83,7 @@ add_custom_target(code_version ALL
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/code_version.h
   COMMENT "code version")
 
+add_subdirectory(common)
 add_subdirectory(formats)
 add_subdirectory(simulator)
 if(EXISTS ${CMAKE_SOURCE_DIR}/quakes/CMakeLists.txt)

@@ -37,7 +37,7 @@ target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
 # nlohmann-json is public: quakes/io/json.h hands its type to the commands; libcrypto is
 # seen only by io/sha256.cpp.
-target_link_libraries(quakes_core PUBLIC formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options
+target_link_libraries(quakes_core PUBLIC common formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options
   nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 target_include_directories(quakes_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(quakes_core code_version)

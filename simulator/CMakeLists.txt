@@ -15,7 +15,7 @@ add_library(simcore STATIC
   app/run.cpp
   app/accuracy.cpp)
 target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(simcore PUBLIC formats Eigen3::Eigen Boost::program_options Threads::Threads)
+target_link_libraries(simcore PUBLIC common formats Eigen3::Eigen Boost::program_options Threads::Threads)
 target_compile_definitions(simcore PUBLIC SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(simcore PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(simcore code_version)

@@ -5,17 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/text.h"
 #include "quakes/analysis/errors.h"
 
 namespace quakes {
 
-std::string exact_text(double v) {
-  // std::to_chars without a precision writes the shortest text that reads back as the same
-  // double: 0.006 rather than 0.0060000000000000001, and still exact.
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
+std::string exact_text(double v) { return common::exact_text(v); }
 
 void require_finite(std::span<const double> x, const std::string& name, bool allow_pos_inf) {
   for (std::size_t i = 0; i < x.size(); ++i) {

@@ -8,30 +8,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/po_message.h"
 #include "quakes/analysis/errors.h"
 
 namespace po = boost::program_options;
 
 namespace quakes {
 namespace {
-
-// Boost.Program_options (1.74) builds a message by replacing each %placeholder% of its
-// template for as long as one is found, so an option text that holds a placeholder itself
-// (--x%canonical_option%=1) made quakes hang (as shearsim, simulator/app/config.cpp, where
-// fuzz/fuzz_ini found it). The copy stands a private character in for '%' in what is
-// substituted and puts '%' back into the finished message.
-struct DefusedPoError : po::error_with_option_name {
-  static constexpr char kStandIn = '\x1f';
-  explicit DefusedPoError(const po::error_with_option_name& e) : po::error_with_option_name(e) {
-    for (auto& entry : m_substitutions) std::replace(entry.second.begin(), entry.second.end(), '%', kStandIn);
-  }
-};
-
-std::string defused_message(const po::error_with_option_name& e) {
-  std::string m = DefusedPoError(e).what();
-  std::replace(m.begin(), m.end(), DefusedPoError::kStandIn, '%');
-  return m;
-}
 
 const char* kUsage =
     "usage: quakes <command> [options] RECORD...\n"
@@ -210,7 +193,7 @@ Options parse_command_line(int argc, char** argv) {
     po::store(po::command_line_parser(argc - 1, argv + 1).options(parse).positional(pos).run(), vm);
     po::notify(vm);
   } catch (const po::error_with_option_name& e) {
-    throw InputError(defused_message(e) + " (see quakes " + c + " --help)");
+    throw InputError(common::po_message(e) + " (see quakes " + c + " --help)");
   } catch (const po::error& e) {
     throw InputError(std::string(e.what()) + " (see quakes " + c + " --help)");
   }

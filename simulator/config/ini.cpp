@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/po_message.h"
+
 namespace po = boost::program_options;
 
 namespace sim {
@@ -24,28 +26,7 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-// Boost.Program_options (1.74) builds a message by replacing each %placeholder% of its
-// template for as long as one is found, so a substituted text that holds a placeholder itself
-// (a value "%value%", an unknown key "x%canonical_option%") never stops growing: shearsim hung
-// on such input (found by fuzz/fuzz_ini, and again in store_ini below). The copy here stands a private character in for '%'
-// in what is substituted, and puts '%' back into the finished message.
-struct DefusedPoError : po::error_with_option_name {
-  static constexpr char kStandIn = '\x1f';
-  explicit DefusedPoError(const po::error_with_option_name& e) : po::error_with_option_name(e) {
-    for (auto& entry : m_substitutions) std::replace(entry.second.begin(), entry.second.end(), '%', kStandIn);
-  }
-  std::string message() const {
-    std::string m = what();
-    std::replace(m.begin(), m.end(), kStandIn, '%');
-    return m;
-  }
-};
-
-
-std::string po_message(const std::exception& e) {
-  if (const auto* named = dynamic_cast<const po::error_with_option_name*>(&e)) return DefusedPoError(*named).message();
-  return e.what();
-}
+std::string po_message(const std::exception& e) { return common::po_message(e); }
 
 std::vector<IniEntry> read_ini(const std::string& text, const std::string& source) {
   std::vector<IniEntry> out;

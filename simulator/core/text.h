@@ -1,9 +1,10 @@
 // simulator/core/text.h -- numbers in messages: short (6 significant digits) or exact (17).
 #pragma once
 
-#include <charconv>
 #include <sstream>
 #include <string>
+
+#include "common/text.h"
 
 namespace sim {
 
@@ -15,10 +16,6 @@ inline std::string num(double v, int digits = 6) {
 }
 
 // The shortest text that reads back as the same double.
-inline std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+inline std::string exact(double v) { return common::exact_text(v); }
 
 }  // namespace sim
