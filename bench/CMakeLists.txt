@@ -1,5 +1,5 @@
 # Benchmarks, run on demand (never by CTest).
-add_executable(bench_paper bench_paper.cpp)
+add_executable(bench_paper bench_paper.cpp bench_scene.cpp bench_lammps.cpp bench_identity.cpp bench_report.cpp)
 target_link_libraries(bench_paper PRIVATE simcore)
 set_target_properties(bench_paper PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # What the bench prints about its own build, so that a pasted output is self-describing.

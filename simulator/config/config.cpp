@@ -16,6 +16,7 @@
 
 #include "simulator/contact/scenes.h"
 #include "simulator/config/ini.h"
+#include "simulator/core/state.h"
 #include "simulator/core/text.h"
 
 namespace po = boost::program_options;
@@ -284,7 +285,7 @@ bool multiple_of(double x, double d) {
 
 double mobile_volume(const Config& c) {
   return kPi / 6.0 * std::pow(c.d, 3) *
-         (static_cast<double>(c.n_small) * 0.729 + static_cast<double>(c.n_large) * 1.331);
+         (static_cast<double>(c.n_small) * kDiameterSmallCubed + static_cast<double>(c.n_large) * kDiameterLargeCubed);
 }
 
 double wall_volume_inside(const Config& c) {

@@ -22,6 +22,14 @@ inline constexpr std::int32_t kTypeLarge = 2;
 inline constexpr std::int32_t kTypeBottomWall = 3;
 inline constexpr std::int32_t kTypeTopWall = 4;
 
+// The bidisperse mixture (SPEC section 2): diameters 0.9 d (A, small) and 1.1 d (B, large), in
+// units of the wall-sphere diameter d. Their cubes are written out (0.729, 1.331) rather than
+// computed: the mobile volume, and through it Z0, keep the bits of every earlier record.
+inline constexpr double kDiameterSmall = 0.9;
+inline constexpr double kDiameterLarge = 1.1;
+inline constexpr double kDiameterSmallCubed = 0.729;
+inline constexpr double kDiameterLargeCubed = 1.331;
+
 struct Box {
   double lx = 0;  // periodic span X0, m
   double ly = 0;  // periodic span Y0, m

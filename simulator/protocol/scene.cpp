@@ -44,12 +44,12 @@ void add_mobile_spheres(Particles& p, const Config& c) {
     const bool small = i < static_cast<std::size_t>(c.n_small);
     p.id.push_back(static_cast<std::int64_t>(i) + 1);
     p.type.push_back(small ? kTypeSmall : kTypeLarge);
-    p.radius.push_back((small ? 0.45 : 0.55) * c.d);
+    p.radius.push_back(0.5 * (small ? kDiameterSmall : kDiameterLarge) * c.d);
     p.mass.push_back(c.mass);
   }
 }
 
-// The spheres placed so far, binned in cells of 1.1 d (periodic in x and y): a new sphere
+// The spheres placed so far, binned in cells of one large diameter (periodic in x and y): a new sphere
 // needs to look at the 27 cells around its own.
 struct PlacementGrid {
   double box_x, box_y, z_top;
@@ -58,9 +58,9 @@ struct PlacementGrid {
 
   PlacementGrid(const Config& c, double z_init)
       : box_x(c.box_x), box_y(c.box_y), z_top(z_init),
-        gx(std::max(1, static_cast<int>(c.box_x / (1.1 * c.d)))),
-        gy(std::max(1, static_cast<int>(c.box_y / (1.1 * c.d)))),
-        gz(std::max(1, static_cast<int>(z_init / (1.1 * c.d)))),
+        gx(std::max(1, static_cast<int>(c.box_x / (kDiameterLarge * c.d)))),
+        gy(std::max(1, static_cast<int>(c.box_y / (kDiameterLarge * c.d)))),
+        gz(std::max(1, static_cast<int>(z_init / (kDiameterLarge * c.d)))),
         cells(static_cast<std::size_t>(gx) * gy * gz) {}
 
   std::size_t cell_of(const Vec3& x, int& cx, int& cy, int& cz) const {

@@ -1,44 +1,32 @@
-// tests/formats/test_formats.cpp -- record and checkpoint files: round trips, resume,
-// refusal of wrong or damaged files, durability of a killed writer.
+// tests/formats/test_formats.cpp -- record files: round trips, layout against the schema
+// table and document, resume, refusal of wrong or damaged files, durability of a killed
+// writer. Checkpoint files: test_checkpoint.cpp.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <bit>
+#include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <tuple>
 
 #include "formats/checkpoint.h"
 #include "formats/h5.h"
 #include "formats/record.h"
+#include "formats_test_util.h"
 
 namespace fs = std::filesystem;
 using namespace formats;
+using formatstest::expect_format_error;
+using formatstest::TempDir;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_path = fs::temp_directory_path() /
-             ("formats-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  std::string file(const std::string& name) const { return (m_path / name).string(); }
-
- private:
-  fs::path m_path;
-};
 
 constexpr std::size_t kN = 7;  // 5 mobile spheres, 1 per wall
 
@@ -119,17 +107,6 @@ void expect_snapshot_eq(const Snapshot& a, const Snapshot& b) {
   EXPECT_EQ(a.xi, b.xi);
   EXPECT_EQ(a.e_n, b.e_n);
   EXPECT_EQ(a.sliding, b.sliding);
-}
-
-template <class F>
-void expect_format_error(F&& f, std::initializer_list<const char*> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected FormatError";
-  } catch (const FormatError& e) {
-    const std::string msg = e.what();
-    for (const char* frag : fragments) EXPECT_NE(msg.find(frag), std::string::npos) << "'" << frag << "' not in: " << msg;
-  }
 }
 
 // Every dataset the schema names, with its full extent, as raw bytes of its native type.
@@ -486,140 +463,4 @@ TEST(Record, KilledWriterLeavesFlushedData) {
   write_straight(straight, 400);
   const auto a = dump_datasets(straight), b = dump_datasets(path);
   for (const auto& [p, bytes] : a) EXPECT_TRUE(bytes == b.at(p)) << p << " differs";
-}
-
-// ---------------------------------------------------------------------------------------
-
-namespace {
-
-CheckpointData make_checkpoint() {
-  CheckpointData c;
-  c.creator_version = "0.1.0+test";
-  c.config_text = "[scene]\nphi = 0.622\n";
-  std::ostringstream rng;
-  for (int k = 0; k < 312; ++k) rng << (k ? " " : "") << 0x9e3779b97f4a7c15ull * (k + 1);
-  c.rng_state = rng.str();
-  c.step = 123456789012;
-  c.time = 1234.56789e-5;
-  c.stage = 2;
-  c.stage_step = 42;
-  c.n_mobile = 3;
-  c.bottom_x_offset = -0.1 / 3;
-  c.top_x_offset = 0.1 / 3;
-  c.top_z = 0.15217;
-  c.strain = 30.000000000000004;
-  c.box_x = 0.12;
-  c.box_y = 0.08;
-  c.accumulators = {1.0 / 3, -2.0 / 7, 0.0};
-  // Doubles that a text round trip or a float conversion would damage.
-  const double specials[] = {0.1,
-                             -0.0,
-                             std::numeric_limits<double>::denorm_min(),
-                             std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::lowest(),
-                             std::numeric_limits<double>::infinity(),
-                             std::bit_cast<double>(0x7ff8000000012345ull),  // NaN with a payload
-                             1.0 / 3,
-                             std::nextafter(1.0, 2.0)};
-  const std::size_t n = 5;
-  for (std::size_t k = 0; k < n; ++k) {
-    c.id.push_back(static_cast<std::int64_t>(k) - 2);
-    c.type.push_back(static_cast<std::int32_t>(k % 4 + 1));
-    c.radius.push_back(specials[k % 9]);
-    c.mass.push_back(1e-3 + k);
-  }
-  for (std::size_t k = 0; k < 3 * n; ++k) {
-    c.position.push_back(specials[k % 9] * (k + 1));
-    c.velocity.push_back(specials[(k + 3) % 9]);
-    c.spin.push_back(std::bit_cast<double>(0x3ff0000000000000ull + k * 0x0123456789ull));
-    c.force.push_back(-specials[(k + 5) % 9]);
-    c.torque.push_back(std::ldexp(1.0, -1070 + static_cast<int>(k)));
-  }
-  c.hist_i = {0, 1};
-  c.hist_j = {3, 4};
-  c.hist_xi = {1e-7, -2e-7, 3e-300, specials[6], -0.0, 1.0 / 7};
-  return c;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-
-}  // namespace
-
-TEST(Checkpoint, RoundTripBitExact) {
-  TempDir dir;
-  const std::string path = dir.file("state.ck.h5");
-  {
-    std::ofstream(path) << "an older checkpoint";  // replaced by the rename
-  }
-  const CheckpointData c = make_checkpoint();
-  write_checkpoint(path, c);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
-  const CheckpointData g = read_checkpoint(path);
-  EXPECT_EQ(g.creator_version, c.creator_version);
-  EXPECT_EQ(g.config_text, c.config_text);
-  EXPECT_EQ(g.rng_state, c.rng_state);
-  EXPECT_EQ(g.step, c.step);
-  EXPECT_EQ(g.stage, c.stage);
-  EXPECT_EQ(g.stage_step, c.stage_step);
-  EXPECT_EQ(g.n_mobile, c.n_mobile);
-  EXPECT_TRUE(same_bits(g.time, c.time));
-  EXPECT_TRUE(same_bits(g.bottom_x_offset, c.bottom_x_offset));
-  EXPECT_TRUE(same_bits(g.top_x_offset, c.top_x_offset));
-  EXPECT_TRUE(same_bits(g.top_z, c.top_z));
-  EXPECT_TRUE(same_bits(g.strain, c.strain));
-  EXPECT_TRUE(same_bits(g.box_x, c.box_x));
-  EXPECT_TRUE(same_bits(g.box_y, c.box_y));
-  EXPECT_TRUE(same_bits(g.accumulators, c.accumulators));
-  EXPECT_EQ(g.id, c.id);
-  EXPECT_EQ(g.type, c.type);
-  EXPECT_TRUE(same_bits(g.radius, c.radius));
-  EXPECT_TRUE(same_bits(g.mass, c.mass));
-  EXPECT_TRUE(same_bits(g.position, c.position));
-  EXPECT_TRUE(same_bits(g.velocity, c.velocity));
-  EXPECT_TRUE(same_bits(g.spin, c.spin));
-  EXPECT_TRUE(same_bits(g.force, c.force));
-  EXPECT_TRUE(same_bits(g.torque, c.torque));
-  EXPECT_EQ(g.hist_i, c.hist_i);
-  EXPECT_EQ(g.hist_j, c.hist_j);
-  EXPECT_TRUE(same_bits(g.hist_xi, c.hist_xi));
-
-  // No history pairs and no accumulators are legal.
-  CheckpointData e = make_checkpoint();
-  e.hist_i.clear();
-  e.hist_j.clear();
-  e.hist_xi.clear();
-  e.accumulators.clear();
-  write_checkpoint(path, e);
-  const CheckpointData ge = read_checkpoint(path);
-  EXPECT_TRUE(ge.hist_i.empty() && ge.hist_xi.empty() && ge.accumulators.empty());
-  EXPECT_TRUE(same_bits(ge.position, e.position));
-}
-
-TEST(Checkpoint, SizesValidated) {
-  TempDir dir;
-  const std::string path = dir.file("state.ck.h5");
-  CheckpointData c = make_checkpoint();
-  c.torque.pop_back();
-  expect_format_error([&] { write_checkpoint(path, c); }, {"state.ck.h5", "torque has 14 values, expected 15"});
-  EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
-
-  write_checkpoint(path, make_checkpoint());
-  {  // Replace /history/xi by one row short, as a damaged or foreign writer might.
-    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    const char* xi = kCheckpointDatasets[kCkHistXi].path;
-    ASSERT_GE(H5Ldelete(f, xi, H5P_DEFAULT), 0);
-    hsize_t dims[2] = {1, 3};
-    hid_t sp = H5Screate_simple(2, dims, nullptr);
-    hid_t d = H5Dcreate2(f, xi, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    ASSERT_GE(d, 0);
-    H5Dclose(d);
-    H5Sclose(sp);
-    H5Fclose(f);
-  }
-  expect_format_error([&] { read_checkpoint(path); }, {"state.ck.h5", "/history/xi", "shape (1, 3)", "expected (2, 3)"});
 }

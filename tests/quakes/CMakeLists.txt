@@ -6,7 +6,8 @@ set(TINY_FOR_QUAKES "${CMAKE_CURRENT_BINARY_DIR}/tiny_for_quakes.h5")
 
 add_executable(test_quakes
   test_increments.cpp test_detect.cpp test_regime.cpp test_spectrum.cpp test_stats.cpp
-  test_catalog.cpp test_cli.cpp test_export.cpp test_steady.cpp test_diagram.cpp)
+  test_catalog.cpp test_cli.cpp test_export.cpp test_steady.cpp test_steady_drift.cpp
+  test_steady_params.cpp test_diagram.cpp)
 target_include_directories(test_quakes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_quakes PRIVATE quakes_core GTest::gtest_main)
 target_compile_definitions(test_quakes PRIVATE FORMATS_SCHEMA_MD="${QUAKES_SCHEMA_MD}"

@@ -14,15 +14,9 @@
 #include "synthetic.h"
 #include "test_util.h"
 
-using testutil::Json;
-using testutil::parse_json;
-using testutil::expect_one_line_error;
-using testutil::run;
-using testutil::TempDir;
+using namespace testutil;
 
 namespace {
-
-using testutil::kQuakes;
 
 synth::SawtoothSpec cli_sawtooth(double down_share) {
   synth::SawtoothSpec s;

@@ -14,15 +14,10 @@
 #include "synthetic.h"
 #include "test_util.h"
 
-using testutil::Json;
-using testutil::parse_json;
-using testutil::expect_one_line_error;
-using testutil::run;
-using testutil::TempDir;
+using namespace testutil;
 
 namespace {
 
-using testutil::kQuakes;
 constexpr double kX0 = 0.06, kY0 = 0.04;
 
 formats::RecordHeader four_spheres() {

@@ -170,29 +170,19 @@ TEST(RealRecord, SummaryAndRegimeCarryTheSteadyStateAndQuasiStaticFindings) {
 
   // Windows of 0.1 strain and a final window of 0.2, inside the record: the MSER truncation
   // decides (steady.block sets only the reported windows).
-  quakes::SteadyParams p;
-  p.block = 0.1;
-  p.window = 0.2;
-  const Both fine = both("--steady.block=0.1 --steady.window=0.2", p);
-  const Json& f = fine.cli;
-  const quakes::SteadyResult& fw = fine.lib;
-  EXPECT_GE(fw.blocks_nC.size(), 4u);
-  EXPECT_EQ(f["steady"]["windows"].items.size(), fw.blocks_nC.size());
-  EXPECT_FALSE(f["steady"]["final_window_short"].b);
-  EXPECT_NE(fw.reason.find("MSER truncation after "), std::string::npos) << fw.reason;
-  EXPECT_EQ(f["parameters"]["steady"]["block"].num, 0.1);
-  EXPECT_EQ(f["parameters"]["steady"]["batch"].num, 0.05);
-  std::printf("tiny scene steady, windows of 0.1, final window 0.2: %s\n", fw.reason.c_str());
+  const Both fine = both("--steady.block=0.1 --steady.window=0.2", {.block = 0.1, .window = 0.2});
+  EXPECT_GE(fine.lib.blocks_nC.size(), 4u);
+  EXPECT_EQ(fine.cli["steady"]["windows"].items.size(), fine.lib.blocks_nC.size());
+  EXPECT_FALSE(fine.cli["steady"]["final_window_short"].b);
+  EXPECT_NE(fine.lib.reason.find("MSER truncation after "), std::string::npos) << fine.lib.reason;
+  EXPECT_EQ(fine.cli["parameters"]["steady"]["block"].num, 0.1);
+  EXPECT_EQ(fine.cli["parameters"]["steady"]["batch"].num, 0.05);
+  std::printf("tiny scene steady, windows of 0.1, final window 0.2: %s\n", fine.lib.reason.c_str());
 
   // Batches of 0.1: the CLI passes steady.batch on (fewer batches, as the reason says).
-  quakes::SteadyParams pw;
-  pw.window = 0.2;
-  pw.batch = 0.1;
-  const Both wide = both("--steady.window=0.2 --steady.batch=0.1", pw);
-  const Json& w = wide.cli;
-  const quakes::SteadyResult& ww = wide.lib;
-  EXPECT_NE(ww.reason.find("batches of 0.1 strain"), std::string::npos) << ww.reason;
-  EXPECT_EQ(w["parameters"]["steady"]["batch"].num, 0.1);
+  const Both wide = both("--steady.window=0.2 --steady.batch=0.1", {.batch = 0.1, .window = 0.2});
+  EXPECT_NE(wide.lib.reason.find("batches of 0.1 strain"), std::string::npos) << wide.lib.reason;
+  EXPECT_EQ(wide.cli["parameters"]["steady"]["batch"].num, 0.1);
 
   const auto g = run(kQuakes + " regime " + kRecord, dir);
   ASSERT_EQ(g.rc, 0) << g.err;

@@ -26,6 +26,18 @@ std::vector<double> power_law(std::size_t n, double alpha, double xmin, std::uin
   return x;
 }
 
+// One fit per seed first_seed, first_seed + 1, ... (seeds of them), each of n samples from a
+// power law of exponent alpha above x_min = 1.
+std::vector<PowerLawFit> fits_over_seeds(std::size_t n, double alpha, std::uint64_t first_seed, int seeds,
+                                         const StatsParams& p) {
+  std::vector<PowerLawFit> fits;
+  for (int s = 0; s < seeds; ++s) fits.push_back(fit_power_law(power_law(n, alpha, 1.0, first_seed + s), p));
+  return fits;
+}
+
+// The fitted exponent within k times err of the true alpha.
+bool within(const PowerLawFit& f, double alpha, double k, double err) { return std::abs(f.alpha - alpha) <= k * err; }
+
 StatsParams no_bootstrap() {
   StatsParams p;
   p.p_precision = 0;
@@ -39,17 +51,16 @@ TEST(Stats, PowerLawExponentWithinItsStatedErrorAtAKnownXmin) {
   // x_min fixed at the true start: alpha_err = (alpha-1)/sqrt(n) is the whole error, so about
   // 68 % of the fits lie within one alpha_err and all within three.
   const double alpha = 2.5;
-  int within1 = 0, within3 = 0;
   const int seeds = 60;
   StatsParams p = no_bootstrap();
   p.xmin = 1.0;
-  for (int s = 0; s < seeds; ++s) {
-    const PowerLawFit f = fit_power_law(power_law(1000, alpha, 1.0, 1000 + s), p);
+  int within1 = 0, within3 = 0;
+  for (const PowerLawFit& f : fits_over_seeds(1000, alpha, 1000, seeds, p)) {
     ASSERT_TRUE(f.fitted) << f.reason;
     EXPECT_EQ(f.n_tail, 1000u);
     EXPECT_NEAR(f.alpha_err, (f.alpha - 1) / std::sqrt(1000.0), 1e-12);
-    within1 += std::abs(f.alpha - alpha) <= f.alpha_err;
-    within3 += std::abs(f.alpha - alpha) <= 3 * f.alpha_err;
+    within1 += within(f, alpha, 1, f.alpha_err);
+    within3 += within(f, alpha, 3, f.alpha_err);
   }
   std::printf("stats: alpha = 2.5, n = 1000, x_min known, %d seeds: %d within 1 alpha_err, %d within 3\n", seeds,
               within1, within3);
@@ -62,18 +73,17 @@ TEST(Stats, PowerLawExponentWithinItsBootstrapErrorWhenXminIsSearched) {
   // With x_min chosen by the KS distance, alpha also varies through x_min: the bootstrap
   // error covers that, CSN eq. 3.2 alone does not.
   const double alpha = 2.5;
-  int within1_boot = 0, within1_csn = 0, within3_boot = 0;
   const int seeds = 12;
   StatsParams p = no_bootstrap();
   p.error_resamples = 40;
-  for (int s = 0; s < seeds; ++s) {
-    const PowerLawFit f = fit_power_law(power_law(400, alpha, 1.0, 2000 + s), p);
+  int within1_boot = 0, within1_csn = 0, within3_boot = 0;
+  for (const PowerLawFit& f : fits_over_seeds(400, alpha, 2000, seeds, p)) {
     ASSERT_TRUE(f.fitted) << f.reason;
     EXPECT_GE(f.xmin, 1.0);
     EXPECT_GT(f.alpha_err_bootstrap, 0.5 * f.alpha_err);
-    within1_boot += std::abs(f.alpha - alpha) <= f.alpha_err_bootstrap;
-    within3_boot += std::abs(f.alpha - alpha) <= 3 * f.alpha_err_bootstrap;
-    within1_csn += std::abs(f.alpha - alpha) <= f.alpha_err;
+    within1_boot += within(f, alpha, 1, f.alpha_err_bootstrap);
+    within3_boot += within(f, alpha, 3, f.alpha_err_bootstrap);
+    within1_csn += within(f, alpha, 1, f.alpha_err);
   }
   std::printf("stats: alpha = 2.5, n = 400, x_min searched, %d seeds: %d within 1 bootstrap error (%d within 1 CSN "
               "error), %d within 3 bootstrap errors\n",

@@ -19,25 +19,15 @@
 #include <string>
 #include <vector>
 
+#include "tests/temp_dir.h"
+
 namespace testutil {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_path = fs::temp_directory_path() /
-             ("quakes-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  std::string file(const std::string& name) const { return (m_path / name).string(); }
-  const fs::path& path() const { return m_path; }
-
- private:
-  fs::path m_path;
+// <tmp>/quakes-<suite>-<test>-<pid>
+struct TempDir : testsupport::TempDir {
+  TempDir() : testsupport::TempDir("quakes-") {}
 };
 
 inline std::string read_file(const std::string& path) {

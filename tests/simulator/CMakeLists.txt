@@ -21,6 +21,8 @@ foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test
   endif()
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endforeach()
+# test_kernel's bit-identity half (thread counts, instruction sets, Stribeck = Coulomb)
+target_sources(test_kernel PRIVATE test_kernel_bits.cpp)
 
 # A real crash (SIGKILL inside the shear stage) and resume, against an uninterrupted run.
 add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun

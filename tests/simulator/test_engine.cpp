@@ -6,6 +6,7 @@
 
 #include "simulator/engine/engine.h"
 #include "simulator/protocol/scene.h"
+#include "tests/simulator/expect_error.h"
 
 using namespace sim;
 
@@ -134,14 +135,8 @@ TEST(HeadOn, StribeckWithHugeVcEqualsCoulombBitForBit) {
 }
 
 TEST(Engine, RefusesATimeStepPastTheStabilityLimit) {
-  try {
-    head_on(0.05, 1e-3, 1e-3);
-    FAIL() << "dt = 1e-3 s must be refused";
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("integration.dt"), std::string::npos) << m;
-    EXPECT_NE(m.find("stability limit"), std::string::npos) << m;
-  }
+  expect_error<std::invalid_argument>([] { head_on(0.05, 1e-3, 1e-3); }, {"integration.dt", "stability limit"},
+                                      "dt = 1e-3 s must be refused");
 }
 
 TEST(Engine, StopsWhenTheOverlapBoundIsPassed) {
@@ -153,14 +148,8 @@ TEST(Engine, StopsWhenTheOverlapBoundIsPassed) {
   cp.tau = 0;
   auto e = make_engine(std::move(p), Box{0.5, 0.5}, Walls{}, 1e-6, 1e-3, 0.05, cp);
   e->setup_forces();
-  try {
-    for (int s = 0; s < 100000; ++s) e->step(false, nullptr);
-    FAIL() << "the overlap bound was never enforced";
-  } catch (const NumericalError& err) {
-    const std::string m = err.what();
-    EXPECT_NE(m.find("max_overlap_ratio"), std::string::npos) << m;
-    EXPECT_NE(m.find("id 1"), std::string::npos) << m;
-  }
+  expect_error<NumericalError>([&] { for (int s = 0; s < 100000; ++s) e->step(false, nullptr); },
+                               {"max_overlap_ratio", "id 1"}, "the overlap bound was never enforced");
 }
 
 TEST(HeadOn, ObliqueFrictionalCollisionEnergyBalanceCloses) {

@@ -12,6 +12,7 @@
 #include "simulator/protocol/scene.h"
 #include "simulator/record/recorder.h"
 
+#include "tests/simulator/expect_error.h"
 #include "tests/simulator/run_helpers.h"
 
 using namespace sim;
@@ -208,13 +209,7 @@ TEST(ExtremeStop, NonFiniteStateStopsNamingTheSphere) {
   cp.model = "ch";
   auto e = engine_from(prepared_state("nan_prepare"), cp, 5e-5);
   e->p.v[17].x() = std::nan("");
-  try {
-    for (int s = 0; s < 10; ++s) e->step(false, nullptr);
-    FAIL() << "a NaN velocity must stop the run";
-  } catch (const NumericalError& err) {
-    const std::string m = err.what();
-    EXPECT_NE(m.find("non-finite"), std::string::npos) << m;
-    EXPECT_NE(m.find("sphere id"), std::string::npos) << m;  // sphere 17 or a neighbour it poisoned
-    EXPECT_NE(m.find("at step"), std::string::npos) << m;
-  }
+  // "sphere id": sphere 17 or a neighbour it poisoned
+  expect_error<NumericalError>([&] { for (int s = 0; s < 10; ++s) e->step(false, nullptr); },
+                               {"non-finite", "sphere id", "at step"}, "a NaN velocity must stop the run");
 }

@@ -9,13 +9,16 @@
 // Skipped when the Debian lammps package (binary lmp) is not installed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "formats/checkpoint.h"
 #include "simulator/app/run.h"
@@ -60,6 +63,67 @@ std::string find_lmp() {
   return "";
 }
 
+// Our engine on the state handed to LAMMPS (Coulomb law; fresh list and zero histories, forces
+// at the start as LAMMPS's setup), stepped n_steps, the last step tallied.
+std::unique_ptr<Engine> our_run(Particles p, const Box& box, const Walls& w, const Config& c, int n_steps) {
+  ContactParams cp = c.contact;
+  cp.model = "ch";
+  auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, cp);
+  e->setup_forces();
+  for (int s = 0; s < n_steps; ++s) e->step(s == n_steps - 1, nullptr);
+  return e;
+}
+
+// Our mobile spheres against LAMMPS's final state, matched by id (positions across the
+// periodic box): the largest differences and the scales they are measured against.
+struct Differences {
+  double x = 0, v = 0, w = 0;  // largest |dx| (m), |dv| (m/s), |dw| (rad/s)
+  double v_scale = 0, w_scale = 0, moved = 0;  // largest speed, spin and distance from x_start
+  std::size_t n_mobile = 0;  // mobile spheres in LAMMPS's state
+};
+Differences mobile_differences(const StartConfig& out, const Engine& e, const Box& box,
+                               const std::vector<Vec3>& x_start) {
+  Differences d;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(out.id[k] - 1);
+    if (i >= e.p.n_mobile) continue;
+    ++d.n_mobile;
+    Vec3 dx(out.position[3 * k], out.position[3 * k + 1], out.position[3 * k + 2]);
+    dx -= e.p.x[i];
+    dx.x() -= box.lx * std::round(dx.x() / box.lx);
+    dx.y() -= box.ly * std::round(dx.y() / box.ly);
+    d.x = std::max(d.x, dx.norm());
+    d.moved = std::max(d.moved, (e.p.x[i] - x_start[i]).norm());
+    const Vec3 v(out.velocity[3 * k], out.velocity[3 * k + 1], out.velocity[3 * k + 2]);
+    const Vec3 om(out.omega[3 * k], out.omega[3 * k + 1], out.omega[3 * k + 2]);
+    d.v = std::max(d.v, (v - e.p.v[i]).norm());
+    d.w = std::max(d.w, (om - e.p.w[i]).norm());
+    d.v_scale = std::max(d.v_scale, e.p.v[i].norm());
+    d.w_scale = std::max(d.w_scale, e.p.w[i].norm());
+  }
+  return d;
+}
+
+// Per-atom forces "id fx fy fz" from a LAMMPS custom dump (one frame), by atom id.
+std::map<std::int64_t, Vec3> read_force_dump(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::int64_t, Vec3> f;
+  std::string line;
+  bool atoms = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      atoms = line.rfind("ITEM: ATOMS id fx fy fz", 0) == 0;
+      continue;
+    }
+    if (!atoms) continue;
+    std::istringstream ls(line);
+    std::int64_t id;
+    double fx, fy, fz;
+    if (ls >> id >> fx >> fy >> fz) f[id] = Vec3(fx, fy, fz);
+  }
+  return f;
+}
+
 }  // namespace
 
 TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
@@ -102,62 +166,18 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   const StartConfig out = read_lammps_data((dir / "end.data").string(), UnitSystem::si);
 
   // Our engine from the same state.
-  ContactParams cp = c.contact;
-  cp.model = "ch";
-  auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, cp);
-  e->setup_forces();  // fresh list, zero histories, forces at the start as LAMMPS's setup
-  for (int s = 0; s < n_steps; ++s) e->step(s == n_steps - 1, nullptr);
+  const auto e = our_run(std::move(p), box, w, c, n_steps);
   ASSERT_GT(e->tally.n_sliding, 0) << "the comparison should include sliding contacts";
 
-  double worst_x = 0, worst_v = 0, worst_w = 0, v_scale = 0, w_scale = 0, moved = 0;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const std::size_t i = static_cast<std::size_t>(out.id[k] - 1);
-    if (i >= e->p.n_mobile) continue;
-    Vec3 dx(out.position[3 * k], out.position[3 * k + 1], out.position[3 * k + 2]);
-    dx -= e->p.x[i];
-    dx.x() -= box.lx * std::round(dx.x() / box.lx);
-    dx.y() -= box.ly * std::round(dx.y() / box.ly);
-    worst_x = std::max(worst_x, dx.norm());
-    moved = std::max(moved, (e->p.x[i] - x_start[i]).norm());
-    const Vec3 v(out.velocity[3 * k], out.velocity[3 * k + 1], out.velocity[3 * k + 2]);
-    const Vec3 om(out.omega[3 * k], out.omega[3 * k + 1], out.omega[3 * k + 2]);
-    worst_v = std::max(worst_v, (v - e->p.v[i]).norm());
-    worst_w = std::max(worst_w, (om - e->p.w[i]).norm());
-    v_scale = std::max(v_scale, e->p.v[i].norm());
-    w_scale = std::max(w_scale, e->p.w[i].norm());
-  }
-  RecordProperty("max_position_difference_m", std::to_string(worst_x));
-  EXPECT_LT(worst_x, 1e-12 * c.d) << "spheres moved up to " << moved << " m";
-  EXPECT_LT(worst_v, 1e-9 * v_scale) << "largest speed " << v_scale;
-  EXPECT_LT(worst_w, 1e-9 * w_scale) << "largest spin " << w_scale;
+  const Differences d = mobile_differences(out, *e, box, x_start);
+  RecordProperty("max_position_difference_m", std::to_string(d.x));
+  EXPECT_LT(d.x, 1e-12 * c.d) << "spheres moved up to " << d.moved << " m";
+  EXPECT_LT(d.v, 1e-9 * d.v_scale) << "largest speed " << d.v_scale;
+  EXPECT_LT(d.w, 1e-9 * d.w_scale) << "largest spin " << d.w_scale;
   std::printf("LAMMPS parity over %d steps: |dx| <= %.3e m, |dv| <= %.3e m/s (max v %.3e), |dw| <= %.3e rad/s (max %.3e)\n",
-              n_steps, worst_x, worst_v, v_scale, worst_w, w_scale);
+              n_steps, d.x, d.v, d.v_scale, d.w, d.w_scale);
   if (!HasFailure()) fs::remove_all(dir);
 }
-
-namespace {
-
-// Per-atom forces "id fx fy fz" from a LAMMPS custom dump (one frame), by atom id.
-std::map<std::int64_t, Vec3> read_force_dump(const std::string& path) {
-  std::ifstream in(path);
-  std::map<std::int64_t, Vec3> f;
-  std::string line;
-  bool atoms = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("ITEM:", 0) == 0) {
-      atoms = line.rfind("ITEM: ATOMS id fx fy fz", 0) == 0;
-      continue;
-    }
-    if (!atoms) continue;
-    std::istringstream ls(line);
-    std::int64_t id;
-    double fx, fy, fz;
-    if (ls >> id >> fx >> fy >> fz) f[id] = Vec3(fx, fy, fz);
-  }
-  return f;
-}
-
-}  // namespace
 
 // Damping on, walls moving: a briefly sheared tiny packing (CH law, tau = 1e-3 s, the paper's
 // value) handed to LAMMPS with bench/lammps/in.parity_damped, which weighs the wall spheres
@@ -205,38 +225,18 @@ TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   const std::map<std::int64_t, Vec3> f_lmp = read_force_dump((dir / "walls.dump").string());
   ASSERT_EQ(f_lmp.size(), p.size() - p.n_mobile) << "one force line per wall sphere";
 
-  ContactParams cp = c.contact;
-  cp.model = "ch";
-  auto e = make_engine(std::move(p), box, w, c.dt, c.skin, c.max_overlap_ratio, cp);
-  e->setup_forces();  // fresh list, zero histories, as LAMMPS's setup
-  for (int s = 0; s < n_steps; ++s) e->step(s == n_steps - 1, nullptr);
+  const auto e = our_run(std::move(p), box, w, c, n_steps);
   ASSERT_GT(e->tally.n_sliding, 0) << "the comparison should include sliding contacts";
   ASSERT_GT(e->tally.n_wall_contacts, 0);
 
-  double worst_x = 0, worst_v = 0, worst_w = 0, v_scale = 0, w_scale = 0, moved = 0;
-  std::size_t n_mobile_seen = 0;
+  // Nothing integrates the wall spheres: no spin.
   for (std::size_t k = 0; k < out.size(); ++k) {
-    const std::size_t i = static_cast<std::size_t>(out.id[k] - 1);
-    if (i >= e->p.n_mobile) {
-      // Nothing integrates the wall spheres: no spin.
+    if (static_cast<std::size_t>(out.id[k] - 1) >= e->p.n_mobile) {
       EXPECT_EQ(Vec3(out.omega[3 * k], out.omega[3 * k + 1], out.omega[3 * k + 2]), Vec3::Zero()) << "id " << out.id[k];
-      continue;
     }
-    ++n_mobile_seen;
-    Vec3 dx(out.position[3 * k], out.position[3 * k + 1], out.position[3 * k + 2]);
-    dx -= e->p.x[i];
-    dx.x() -= box.lx * std::round(dx.x() / box.lx);
-    dx.y() -= box.ly * std::round(dx.y() / box.ly);
-    worst_x = std::max(worst_x, dx.norm());
-    moved = std::max(moved, (e->p.x[i] - x_start[i]).norm());
-    const Vec3 v(out.velocity[3 * k], out.velocity[3 * k + 1], out.velocity[3 * k + 2]);
-    const Vec3 om(out.omega[3 * k], out.omega[3 * k + 1], out.omega[3 * k + 2]);
-    worst_v = std::max(worst_v, (v - e->p.v[i]).norm());
-    worst_w = std::max(worst_w, (om - e->p.w[i]).norm());
-    v_scale = std::max(v_scale, e->p.v[i].norm());
-    w_scale = std::max(w_scale, e->p.w[i].norm());
   }
-  ASSERT_EQ(n_mobile_seen, e->p.n_mobile);
+  const Differences d = mobile_differences(out, *e, box, x_start);
+  ASSERT_EQ(d.n_mobile, e->p.n_mobile);
 
   // Wall loads: the force on each wall sphere, and each wall's total.
   double worst_f = 0, f_scale = 0, damp_on_walls = 0;
@@ -266,17 +266,16 @@ TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   // wrong damping is far outside them: the last check makes sure that the damping force on
   // the wall spheres exceeds the force tolerance a thousandfold, so that giving wall contacts
   // twice the damping (the frozen-wall mapping of in.paper_bench) cannot pass.
-  EXPECT_LT(worst_x, 1e-12 * c.d) << "spheres moved up to " << moved << " m";
-  EXPECT_LT(worst_v, 1e-9 * v_scale) << "largest speed " << v_scale;
-  EXPECT_LT(worst_w, 1e-9 * w_scale) << "largest spin " << w_scale;
+  EXPECT_LT(d.x, 1e-12 * c.d) << "spheres moved up to " << d.moved << " m";
+  EXPECT_LT(d.v, 1e-9 * d.v_scale) << "largest speed " << d.v_scale;
+  EXPECT_LT(d.w, 1e-9 * d.w_scale) << "largest spin " << d.w_scale;
   EXPECT_LT(worst_f, 1e-9 * f_scale) << "largest force on a wall sphere " << f_scale << " N";
   EXPECT_LT(worst_total, 1e-9 * total_scale) << "largest wall load " << total_scale << " N";
   EXPECT_GT(damp_on_walls, 1e3 * 1e-9 * f_scale) << "damping on wall contacts too weak for the test to see it";
-  RecordProperty("max_position_difference_m", std::to_string(worst_x));
+  RecordProperty("max_position_difference_m", std::to_string(d.x));
   std::printf("Damped LAMMPS parity over %d steps: |dx| <= %.3e m, |dv| <= %.3e m/s (max v %.3e), "
               "|dw| <= %.3e rad/s (max %.3e), wall sphere |df| <= %.3e N (max f %.3e, max damping %.3e), "
               "wall load |dF| <= %.3e N (max %.3e)\n",
-              n_steps, worst_x, worst_v, v_scale, worst_w, w_scale, worst_f, f_scale, damp_on_walls, worst_total,
-              total_scale);
+              n_steps, d.x, d.v, d.v_scale, d.w, d.w_scale, worst_f, f_scale, damp_on_walls, worst_total, total_scale);
   if (!HasFailure()) fs::remove_all(dir);
 }
