@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "formats/schema.h"
@@ -73,18 +74,36 @@ struct ContactRows {
   }
 };
 
-// Calls f(dataset, name, field) for each ContactRows field: its kRecordDatasets entry (Shape::kC3
-// for 3 values a row), its member name, the vector. Rows is ContactRows or const ContactRows.
+// One field of ContactRows: its dataset (kRecordDatasets entry; Shape::kC3 for 3 values a row),
+// its member name and the member.
+template <class V>
+struct ContactField {
+  RecordDataset dataset;
+  const char* name;
+  V ContactRows::*member;
+};
+
+// The fields, in the order of the /contacts datasets: the one list the visitors below walk.
+inline constexpr std::tuple kContactFields{
+    ContactField<std::vector<std::int64_t>>{kDsContactI, "ci", &ContactRows::ci},
+    ContactField<std::vector<std::int64_t>>{kDsContactJ, "cj", &ContactRows::cj},
+    ContactField<std::vector<double>>{kDsContactDelta, "delta", &ContactRows::delta},
+    ContactField<std::vector<double>>{kDsContactFN, "f_n", &ContactRows::f_n},
+    ContactField<std::vector<double>>{kDsContactFT, "f_t", &ContactRows::f_t},
+    ContactField<std::vector<double>>{kDsContactXi, "xi", &ContactRows::xi},
+    ContactField<std::vector<double>>{kDsContactEN, "e_n", &ContactRows::e_n},
+    ContactField<std::vector<std::uint8_t>>{kDsContactSliding, "sliding", &ContactRows::sliding},
+};
+
+// Calls f(dataset, name, field) for each field of r (ContactRows or const ContactRows).
 template <class Rows, class F>
 void for_each_contact_field(Rows& r, F&& f) {
-  f(kDsContactI, "ci", r.ci);
-  f(kDsContactJ, "cj", r.cj);
-  f(kDsContactDelta, "delta", r.delta);
-  f(kDsContactFN, "f_n", r.f_n);
-  f(kDsContactFT, "f_t", r.f_t);
-  f(kDsContactXi, "xi", r.xi);
-  f(kDsContactEN, "e_n", r.e_n);
-  f(kDsContactSliding, "sliding", r.sliding);
+  std::apply([&](const auto&... c) { (f(c.dataset, c.name, r.*(c.member)), ...); }, kContactFields);
+}
+// Calls f(dataset, name, field of a, field of b) for each field: comparing two row sets.
+template <class F>
+void for_each_contact_field(const ContactRows& a, const ContactRows& b, F&& f) {
+  std::apply([&](const auto&... c) { (f(c.dataset, c.name, a.*(c.member), b.*(c.member)), ...); }, kContactFields);
 }
 
 inline void ContactRows::clear() {

@@ -1,7 +1,7 @@
 # libFuzzer targets (fuzz/README.md). Included from the top level with -DSHEARSIM_FUZZ=ON and
 # clang, which also instruments the libraries built here. The start-file and INI targets
-# compile their sources directly (as tests/simulator does for start_file.cpp) so that a fuzz
-# build does not wait for the simulator.
+# compile their sources directly (as tests/simulator does for START_FILE_SOURCES, set in
+# simulator/) so that a fuzz build does not wait for the simulator.
 set(FUZZ_LINK -fsanitize=fuzzer,address,undefined)
 
 add_executable(fuzz_ini fuzz_ini.cpp ${CMAKE_SOURCE_DIR}/simulator/config/config.cpp
@@ -10,7 +10,7 @@ target_include_directories(fuzz_ini PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(fuzz_ini PRIVATE Boost::program_options Eigen3::Eigen)
 
 foreach(t fuzz_lammps_data fuzz_extxyz)
-  add_executable(${t} ${t}.cpp ${CMAKE_SOURCE_DIR}/simulator/start/start_file.cpp)
+  add_executable(${t} ${t}.cpp ${START_FILE_SOURCES})
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
 endforeach()
 

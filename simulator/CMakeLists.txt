@@ -1,3 +1,9 @@
+# The start-file readers and writers; tests/simulator and fuzz/ compile them directly too.
+set(START_FILE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/start/text_fields.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/start/lammps_data.cpp ${CMAKE_CURRENT_SOURCE_DIR}/start/extxyz.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/start/extxyz_comment.cpp)
+set(START_FILE_SOURCES ${START_FILE_SOURCES} PARENT_SCOPE)
+
 # Directories, each including only those before it (tests/house/include_graph.sh checks it):
 # core (particle data, text) <- contact, neighbour, parallel, integrate, start (start files)
 # <- kernel (the force passes) <- engine <- config (every option) <- record <- protocol <- app.
@@ -6,7 +12,7 @@ add_library(simcore STATIC
   kernel/fast_forces.cpp
   parallel/pool.cpp
   neighbour/verlet_list.cpp
-  start/start_file.cpp
+  ${START_FILE_SOURCES}
   config/config.cpp
   config/ini.cpp
   record/recorder.cpp

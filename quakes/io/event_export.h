@@ -16,7 +16,7 @@
 //     read): Lattice, Origin, pbc="T T F", Properties=id:I:1:species:S:1:sphere_type:I:1:
 //     radius:R:1:pos:R:3:velo:R:3:disp:R:3:contacts_before:I:1:contacts_after:I:1; species
 //     is the element with atomic number = type (H small, He large, Li bottom wall, Be top
-//     wall), as simulator/start/start_file.cpp writes it, because ASE accepts element symbols only;
+//     wall), as simulator/start/extxyz.cpp writes it, because ASE accepts element symbols only;
 //   LAMMPS text dump, two timesteps, each with ITEM: TIME (https://docs.lammps.org/dump.html):
 //     ITEM: ATOMS id type radius x y z vx vy vz dx dy dz nc;
 //   LAMMPS dump local, the same two timesteps, one row per contact, with the label BONDS

@@ -238,14 +238,15 @@ TEST(Cli, CatalogRegeneratedIsIdentical) {
   EXPECT_FALSE(testutil::read_file(dir.file("a.h5")) == testutil::read_file(dir.file("c.h5")));
 }
 
-TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
-  TempDir dir;
-  const synth::Series s = synth::sawtooth(9, cli_sawtooth(0.5));
-  const std::string good = dir.file("good.h5");
-  synth::write_record(good, s);
-  const std::string out = dir.file("out.json");
+namespace {
 
-  auto check = [&](const std::string& args, int rc, const std::string& part) {
+// One bad command line after another in dir: each must exit with its code, print one line
+// naming the problem, and leave no output behind.
+struct Refusals {
+  const TempDir& dir;
+  std::string good, out;
+  synth::Series s;
+  void operator()(const std::string& args, int rc, const std::string& part) const {
     SCOPED_TRACE(args);
     const auto r = run(kQuakes + " " + args, dir);
     expect_one_line_error(r, rc, part);
@@ -253,9 +254,15 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
     EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
     EXPECT_FALSE(std::filesystem::exists(dir.file("out.h5")));
     EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
-  };
+  }
+};
 
-  // Arguments (2).
+// Arguments (2).
+void refuse_bad_arguments(const Refusals& rf) {
+  const auto& check = rf;
+  const TempDir& dir = rf.dir;
+  const std::string& good = rf.good;
+  const std::string& out = rf.out;
   check("summary --json --detect.threshold=-1 -o " + out + " " + good, 2, "detect.threshold must be > 0 (got -1)");
   check("summary --bogus " + good, 2, "unrecognised option '--bogus'");
   // option text holding a placeholder of Boost's messages: refused, not a hang (fuzz/README.md)
@@ -279,8 +286,14 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
     check("diagram " + good + " -o " + good, 2, "is the input record");
     EXPECT_EQ(testutil::read_file(good), before);
   }
+}
 
-  // Files (3).
+// Files (3).
+void refuse_bad_files(const Refusals& rf) {
+  const auto& check = rf;
+  const TempDir& dir = rf.dir;
+  const std::string& good = rf.good;
+  const std::string& out = rf.out;
   check("summary --json -o " + out + " " + dir.file("missing.h5"), 3, "missing.h5");
   {
     std::ofstream f(dir.file("text.h5"));
@@ -313,13 +326,18 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
   }
   check("stats -o " + out + " " + dir.file("no_nc.h5"), 3, "/observables/n_C/value: dataset is missing");
   check("summary --json -o " + dir.file("no/such/dir/out.json") + " " + good, 3, "cannot create output");
+}
 
-  // Data (4).
-  synth::Series nan = s;
+// Data (4).
+void refuse_bad_data(const Refusals& rf) {
+  const auto& check = rf;
+  const TempDir& dir = rf.dir;
+  const std::string& out = rf.out;
+  synth::Series nan = rf.s;
   nan.n_C[17] = std::nan("");
   synth::write_record(dir.file("nan.h5"), nan);
   check("detect -o " + out + " " + dir.file("nan.h5"), 4, "n_C is NaN at shear sample 17");
-  synth::Series shortened = s;
+  synth::Series shortened = rf.s;
   for (auto* v : {&shortened.time, &shortened.strain, &shortened.n_C, &shortened.rho_EE, &shortened.shear_stress})
     v->resize(30);
   synth::write_record(dir.file("short.h5"), shortened);
@@ -328,6 +346,20 @@ TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
   check("spectrum --spectrum.segments=10 -o " + out + " " + dir.file("short.h5"), 4, "at least 8 are needed");
   synth::write_record(dir.file("prep_only.h5"), synth::Series{});
   check("summary --json -o " + out + " " + dir.file("prep_only.h5"), 4, "no shear-stage samples");
+}
+
+}  // namespace
+
+TEST(Cli, BadInputIsRefusedWithItsExitCodeAndNoOutput) {
+  TempDir dir;
+  const synth::Series s = synth::sawtooth(9, cli_sawtooth(0.5));
+  const std::string good = dir.file("good.h5");
+  synth::write_record(good, s);
+  const std::string out = dir.file("out.json");
+  const Refusals rf{dir, good, out, s};
+  refuse_bad_arguments(rf);
+  refuse_bad_files(rf);
+  refuse_bad_data(rf);
 
   // A good file after all that still works, and writes its output.
   const auto ok = run(kQuakes + " summary --json -o " + out + " " + good, dir);

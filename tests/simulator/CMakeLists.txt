@@ -1,9 +1,11 @@
-# Start-file readers and writers; built from the source directly so that the test does not
+# Start-file readers and writers; built from the sources directly so that the tests do not
 # wait for the rest of the simulator library.
-add_executable(test_start_file test_start_file.cpp ${CMAKE_SOURCE_DIR}/simulator/start/start_file.cpp)
-target_include_directories(test_start_file PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(test_start_file PRIVATE GTest::gtest_main GTest::gmock)
-gtest_discover_tests(test_start_file)
+foreach(t test_lammps_data test_extxyz)
+  add_executable(${t} ${t}.cpp ${START_FILE_SOURCES})
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${t} PRIVATE GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${t})
+endforeach()
 
 # Contact laws, engine, whole runs of the tiny scene, the observables against hand computation,
 # and the production force kernel against the reference kernel and across thread counts.

@@ -132,6 +132,188 @@ struct LawCase {
   bool limit_damping;
 };
 
+// SH: Vc picked from the scene's slip speeds so that most contacts (measured 29808 of 32165
+// over the tallied steps) are in the velocity-weakening branch mu = mu(0) Vc / |v_T| and the
+// rest on the plateau: both sides of the select are compared.
+const std::vector<LawCase> kCases = {{"ch", "ch", "", false},
+                                     {"sh", "sh", "1e-3", false},
+                                     {"frictionless", "frictionless", "", false},
+                                     {"ch_limit_damping", "ch", "", true}};
+
+// The largest relative difference measured for each quantity (columns: the cases above), over
+// all steps: vectors as max_k |a_k - b_k| / max_k |a_k| over spheres or pairs, positions in
+// units of d, tally fields as |a - b| / max(|a|, |b|) per step, "sink.*" over the contacts of
+// the last step's sink and of collect_contacts on the final state. The tolerance is 100 times
+// the measured value; 0 means the kernels agree exactly (friction of a frictionless law, mu of
+// Coulomb, torques without friction). SH is the least well conditioned: velocity weakening
+// is a negative damping, and the difference grows steadily (no jump) from 1e-17 m/s in v
+// after one step, about tenfold every 60-70 steps; with Vc = 1e-4 or 1e-5 m/s it reached
+// 1e-9..1e-8 in t and xi by step 300. The energy fields are sums with cancellation (powers
+// of both signs; 1 - mu|F_N|/|F_T| of barely sliding contacts in e_friction).
+struct Measured {
+const char* name;
+double value[4];
+};
+const std::vector<Measured> kMeasured = {
+    //                     ch         sh         frictionless ch_limit_damping
+    {"setup.f",           {2.586e-16, 2.918e-16, 1.974e-16, 1.751e-16}},
+    {"setup.t",           {2.951e-16, 5.903e-16, 0,         2.021e-16}},
+    {"x",                 {5.464e-15, 3.624e-14, 3.171e-15, 4.668e-15}},
+    {"v",                 {2.557e-12, 1.090e-11, 1.620e-13, 2.520e-12}},
+    {"w",                 {2.955e-12, 1.408e-11, 0,         9.165e-13}},
+    {"f",                 {2.303e-14, 4.447e-13, 1.150e-13, 2.473e-14}},
+    {"t",                 {3.482e-14, 9.418e-12, 0,         2.042e-14}},
+    {"xi",                {6.680e-14, 1.344e-11, 0,         4.309e-14}},
+    {"e_damping",         {1.709e-12, 6.001e-12, 1.401e-13, 6.845e-13}},
+    {"e_tangential",      {6.322e-12, 1.342e-11, 0,         4.206e-10}},
+    {"e_friction",        {9.953e-11, 1.624e-10, 0,         4.420e-11}},
+    {"max_sqrt_dr",       {4.305e-15, 2.487e-14, 1.081e-14, 1.909e-15}},
+    {"max_overlap_ratio", {4.729e-15, 2.892e-14, 2.131e-14, 1.952e-14}},
+    {"sum_e_n",           {2.146e-15, 3.074e-15, 2.396e-15, 1.211e-15}},
+    {"sum_e_t",           {5.694e-15, 1.829e-13, 0,         3.285e-15}},
+    {"sum_mu",            {0,         6.111e-13, 0,         0}},
+    {"sink.delta",        {2.345e-14, 4.030e-13, 5.383e-14, 1.942e-14}},
+    {"sink.f_n",          {1.794e-14, 3.600e-13, 4.331e-14, 1.690e-14}},
+    {"sink.f_t",          {3.591e-14, 8.665e-12, 0,         2.084e-14}},
+    {"sink.xi",           {7.200e-14, 1.264e-11, 0,         6.242e-14}},
+    {"sink.e_n",          {2.162e-14, 1.722e-13, 5.385e-14, 4.310e-14}},
+};
+
+// What the run of one law went through: its laws' branches.
+struct Exercised {
+  std::int64_t n_sliding = 0, n_contacts = 0, n_clamped = 0;
+  double sum_mu = 0;
+  Weakening weak;
+};
+
+// Both kernels step n_steps from the same state (a tallied step every tally_every); their
+// differences go into w, their integer counts must be equal.
+void step_both(Engine& ref, Engine& fast, const LawCase& lc, double v_c, Worst& w, Exercised& ex, int& reported) {
+  const int n_steps = 300, tally_every = 10;
+  ContactSink sink_ref, sink_fast;
+  for (int k = 1; k <= n_steps; ++k) {
+    const bool tallied = k % tally_every == 0;
+    const bool with_sink = k == n_steps;
+    ref.step(tallied, with_sink ? &sink_ref : nullptr);
+    fast.step(tallied, with_sink ? &sink_fast : nullptr);
+    compare_tally(w, ref.tally, fast.tally, tallied, true);
+    expect_counts_equal(ref.tally, fast.tally, tallied, k, reported);
+    ex.n_clamped += fast.tally.n_clamped;
+    if (tallied) {
+      ex.n_sliding += fast.tally.n_sliding;
+      ex.n_contacts += fast.tally.n_contacts;
+      ex.sum_mu += fast.tally.sum_mu;
+      if (!lc.v_c.empty()) {
+        const Weakening cw = count_weakening(fast, v_c);
+        ex.weak.touching += cw.touching;
+        ex.weak.above_vc += cw.above_vc;
+      }
+    }
+  }
+  // the contacts of the last (tallied) step
+  compare_sinks(w, "step_sink", sink_ref, sink_fast);
+}
+
+// The final states: spheres, histories, and collect_contacts on them.
+void compare_final(Engine& ref, Engine& fast, const LawCase& lc, double d, Worst& w, int& reported) {
+  EXPECT_EQ(ref.step_count, fast.step_count);
+  EXPECT_EQ(ref.list.n_builds(), fast.list.n_builds());
+  w.put("x", vec_diff(ref.p.x, fast.p.x).diff / d);
+  w.put("v", vec_diff(ref.p.v, fast.p.v).rel());
+  w.put("w", vec_diff(ref.p.w, fast.p.w).rel());
+  w.put("f", vec_diff(ref.p.f, fast.p.f).rel());
+  w.put("t", vec_diff(ref.p.t, fast.p.t).rel());
+  if (lc.model == "frictionless") {
+    EXPECT_TRUE(ref.list.m_xi.empty());
+    EXPECT_TRUE(fast.list.m_xi.empty());
+    w.put("xi", 0.0);
+  } else {
+    ASSERT_EQ(ref.list.n_pairs(), fast.list.n_pairs());
+    EXPECT_EQ(ref.list.m_j, fast.list.m_j);
+    w.put("xi", vec_diff(ref.list.m_xi, fast.list.m_xi).rel());
+  }
+  ContactSink c_ref, c_fast;
+  StepTally t_ref, t_fast;
+  ref.collect_contacts(c_ref, t_ref);
+  fast.collect_contacts(c_fast, t_fast);
+  compare_sinks(w, "collect", c_ref, c_fast);
+  compare_tally(w, t_ref, t_fast, true, false);
+  expect_counts_equal(t_ref, t_fast, true, -1, reported);
+}
+
+// The laws' branches were exercised.
+void expect_branches(const LawCase& lc, const Exercised& ex) {
+  std::printf("%s: %lld contacts, %lld sliding, %lld clamped over the tallied steps; mean mu %.4g", lc.name,
+              static_cast<long long>(ex.n_contacts), static_cast<long long>(ex.n_sliding),
+              static_cast<long long>(ex.n_clamped), ex.n_contacts ? ex.sum_mu / double(ex.n_contacts) : 0.0);
+  if (!lc.v_c.empty())
+    std::printf("; %lld of %lld contacts above v_c", static_cast<long long>(ex.weak.above_vc),
+                static_cast<long long>(ex.weak.touching));
+  std::printf("\n");
+  if (lc.model != "frictionless") {
+    EXPECT_GT(ex.n_sliding, 0);
+  }
+  if (!lc.v_c.empty()) {
+    EXPECT_GT(ex.weak.above_vc, ex.weak.touching / 2) << "most contacts in the velocity-weakening branch";
+    EXPECT_GT(ex.weak.touching - ex.weak.above_vc, 0) << "and some on the plateau";
+  }
+  if (lc.limit_damping) {
+    EXPECT_GT(ex.n_clamped, 0) << "limit_damping never clamped";
+  }
+}
+
+// Every difference within 100 times its measured value for case c.
+void expect_within_tolerance(const Worst& w, std::size_t c) {
+  std::size_t checked = 0;
+  for (const auto& [name, rel] : w.rel) {
+    // both sinks (of the last step and of collect_contacts) share the tolerances "sink.*"
+    const bool sink = name.rfind("step_sink.", 0) == 0 || name.rfind("collect.", 0) == 0;
+    const std::string key = sink ? "sink" + name.substr(name.find('.')) : name;
+    const auto it = std::find_if(kMeasured.begin(), kMeasured.end(), [&](const Measured& m) { return key == m.name; });
+    ASSERT_NE(it, kMeasured.end()) << name;
+    const double tol = 100 * it->value[c];
+    std::printf("  %-22s %.3e (tolerance %.1e)\n", name.c_str(), rel, tol);
+    EXPECT_LE(rel, tol) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, kMeasured.size() + 5);  // the five sink quantities twice
+}
+
+void match_one_law(const fs::path& dir, std::size_t c) {
+  const LawCase& lc = kCases[c];
+  SCOPED_TRACE(lc.name);
+  std::vector<std::string> law = {"contact.model=" + lc.model,
+                                  std::string("contact.limit_damping=") + (lc.limit_damping ? "true" : "false")};
+  if (!lc.v_c.empty()) {
+    law.push_back("contact.slipperiness=0");
+    law.push_back("contact.v_c=" + lc.v_c);
+  }
+  const Prepared s = prepare(dir, law);
+  const ContactParams cp = s.config.contact;
+  ASSERT_EQ(cp.model, lc.model);
+  ASSERT_EQ(cp.limit_damping, lc.limit_damping);
+  if (!lc.v_c.empty()) {
+    ASSERT_EQ(cp.v_c, std::stod(lc.v_c));
+  }
+  auto ref = engine_from(s, cp, Engine::Kernel::reference, 1);
+  auto fast = engine_from(s, cp, Engine::Kernel::fast, 1);
+  Worst w;
+  int reported = 0;
+  // the set-up evaluation
+  ref->setup_forces();
+  fast->setup_forces();
+  w.put("setup.f", vec_diff(ref->p.f, fast->p.f).rel());
+  w.put("setup.t", vec_diff(ref->p.t, fast->p.t).rel());
+  compare_tally(w, ref->tally, fast->tally, true, false);
+  expect_counts_equal(ref->tally, fast->tally, true, 0, reported);
+  ASSERT_GT(ref->tally.n_contacts, 500);
+  Exercised ex;
+  step_both(*ref, *fast, lc, cp.v_c, w, ex, reported);
+  compare_final(*ref, *fast, lc, s.config.d, w, reported);
+  expect_branches(lc, ex);
+  expect_within_tolerance(w, c);
+}
+
 }  // namespace
 
 // The two kernels differ only in rounding: the production kernel multiplies by 1/r where the
@@ -142,163 +324,7 @@ struct LawCase {
 TEST(FastKernel, MatchesTheReferenceKernel) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path dir = scratch_dir("match");
-  // SH: Vc picked from the scene's slip speeds so that most contacts (measured 29808 of 32165
-  // over the tallied steps) are in the velocity-weakening branch mu = mu(0) Vc / |v_T| and the
-  // rest on the plateau: both sides of the select are compared.
-  const std::vector<LawCase> cases = {{"ch", "ch", "", false},
-                                      {"sh", "sh", "1e-3", false},
-                                      {"frictionless", "frictionless", "", false},
-                                      {"ch_limit_damping", "ch", "", true}};
-  // The largest relative difference measured for each quantity (columns: the cases above), over
-  // all steps: vectors as max_k |a_k - b_k| / max_k |a_k| over spheres or pairs, positions in
-  // units of d, tally fields as |a - b| / max(|a|, |b|) per step, "sink.*" over the contacts of
-  // the last step's sink and of collect_contacts on the final state. The tolerance is 100 times
-  // the measured value; 0 means the kernels agree exactly (friction of a frictionless law, mu of
-  // Coulomb, torques without friction). SH is the least well conditioned: velocity weakening
-  // is a negative damping, and the difference grows steadily (no jump) from 1e-17 m/s in v
-  // after one step, about tenfold every 60-70 steps; with Vc = 1e-4 or 1e-5 m/s it reached
-  // 1e-9..1e-8 in t and xi by step 300. The energy fields are sums with cancellation (powers
-  // of both signs; 1 - mu|F_N|/|F_T| of barely sliding contacts in e_friction).
-  struct Measured {
-    const char* name;
-    double value[4];
-  };
-  const std::vector<Measured> measured = {
-      //                     ch         sh         frictionless ch_limit_damping
-      {"setup.f",           {2.586e-16, 2.918e-16, 1.974e-16, 1.751e-16}},
-      {"setup.t",           {2.951e-16, 5.903e-16, 0,         2.021e-16}},
-      {"x",                 {5.464e-15, 3.624e-14, 3.171e-15, 4.668e-15}},
-      {"v",                 {2.557e-12, 1.090e-11, 1.620e-13, 2.520e-12}},
-      {"w",                 {2.955e-12, 1.408e-11, 0,         9.165e-13}},
-      {"f",                 {2.303e-14, 4.447e-13, 1.150e-13, 2.473e-14}},
-      {"t",                 {3.482e-14, 9.418e-12, 0,         2.042e-14}},
-      {"xi",                {6.680e-14, 1.344e-11, 0,         4.309e-14}},
-      {"e_damping",         {1.709e-12, 6.001e-12, 1.401e-13, 6.845e-13}},
-      {"e_tangential",      {6.322e-12, 1.342e-11, 0,         4.206e-10}},
-      {"e_friction",        {9.953e-11, 1.624e-10, 0,         4.420e-11}},
-      {"max_sqrt_dr",       {4.305e-15, 2.487e-14, 1.081e-14, 1.909e-15}},
-      {"max_overlap_ratio", {4.729e-15, 2.892e-14, 2.131e-14, 1.952e-14}},
-      {"sum_e_n",           {2.146e-15, 3.074e-15, 2.396e-15, 1.211e-15}},
-      {"sum_e_t",           {5.694e-15, 1.829e-13, 0,         3.285e-15}},
-      {"sum_mu",            {0,         6.111e-13, 0,         0}},
-      {"sink.delta",        {2.345e-14, 4.030e-13, 5.383e-14, 1.942e-14}},
-      {"sink.f_n",          {1.794e-14, 3.600e-13, 4.331e-14, 1.690e-14}},
-      {"sink.f_t",          {3.591e-14, 8.665e-12, 0,         2.084e-14}},
-      {"sink.xi",           {7.200e-14, 1.264e-11, 0,         6.242e-14}},
-      {"sink.e_n",          {2.162e-14, 1.722e-13, 5.385e-14, 4.310e-14}},
-  };
-  const int n_steps = 300, tally_every = 10;
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    const LawCase& lc = cases[c];
-    SCOPED_TRACE(lc.name);
-    std::vector<std::string> law = {"contact.model=" + lc.model,
-                                    std::string("contact.limit_damping=") + (lc.limit_damping ? "true" : "false")};
-    if (!lc.v_c.empty()) {
-      law.push_back("contact.slipperiness=0");
-      law.push_back("contact.v_c=" + lc.v_c);
-    }
-    const Prepared s = prepare(dir, law);
-    const ContactParams cp = s.config.contact;
-    ASSERT_EQ(cp.model, lc.model);
-    ASSERT_EQ(cp.limit_damping, lc.limit_damping);
-    if (!lc.v_c.empty()) {
-      ASSERT_EQ(cp.v_c, std::stod(lc.v_c));
-    }
-    auto ref = engine_from(s, cp, Engine::Kernel::reference, 1);
-    auto fast = engine_from(s, cp, Engine::Kernel::fast, 1);
-    Worst w;
-    int reported = 0;
-    // the set-up evaluation
-    ref->setup_forces();
-    fast->setup_forces();
-    w.put("setup.f", vec_diff(ref->p.f, fast->p.f).rel());
-    w.put("setup.t", vec_diff(ref->p.t, fast->p.t).rel());
-    compare_tally(w, ref->tally, fast->tally, true, false);
-    expect_counts_equal(ref->tally, fast->tally, true, 0, reported);
-    ASSERT_GT(ref->tally.n_contacts, 500);
-    // the run
-    std::int64_t n_sliding = 0, n_contacts = 0, n_clamped = 0;
-    double sum_mu = 0;
-    Weakening weak;
-    ContactSink sink_ref, sink_fast;
-    for (int k = 1; k <= n_steps; ++k) {
-      const bool tallied = k % tally_every == 0;
-      const bool with_sink = k == n_steps;
-      ref->step(tallied, with_sink ? &sink_ref : nullptr);
-      fast->step(tallied, with_sink ? &sink_fast : nullptr);
-      compare_tally(w, ref->tally, fast->tally, tallied, true);
-      expect_counts_equal(ref->tally, fast->tally, tallied, k, reported);
-      n_clamped += fast->tally.n_clamped;
-      if (tallied) {
-        n_sliding += fast->tally.n_sliding;
-        n_contacts += fast->tally.n_contacts;
-        sum_mu += fast->tally.sum_mu;
-        if (!lc.v_c.empty()) {
-          const Weakening cw = count_weakening(*fast, cp.v_c);
-          weak.touching += cw.touching;
-          weak.above_vc += cw.above_vc;
-        }
-      }
-    }
-    EXPECT_EQ(ref->step_count, fast->step_count);
-    EXPECT_EQ(ref->list.n_builds(), fast->list.n_builds());
-    w.put("x", vec_diff(ref->p.x, fast->p.x).diff / s.config.d);
-    w.put("v", vec_diff(ref->p.v, fast->p.v).rel());
-    w.put("w", vec_diff(ref->p.w, fast->p.w).rel());
-    w.put("f", vec_diff(ref->p.f, fast->p.f).rel());
-    w.put("t", vec_diff(ref->p.t, fast->p.t).rel());
-    if (lc.model == "frictionless") {
-      EXPECT_TRUE(ref->list.m_xi.empty());
-      EXPECT_TRUE(fast->list.m_xi.empty());
-      w.put("xi", 0.0);
-    } else {
-      ASSERT_EQ(ref->list.n_pairs(), fast->list.n_pairs());
-      EXPECT_EQ(ref->list.m_j, fast->list.m_j);
-      w.put("xi", vec_diff(ref->list.m_xi, fast->list.m_xi).rel());
-    }
-    // the contacts of the last (tallied) step, and collect_contacts on the final state
-    compare_sinks(w, "step_sink", sink_ref, sink_fast);
-    ContactSink c_ref, c_fast;
-    StepTally t_ref, t_fast;
-    ref->collect_contacts(c_ref, t_ref);
-    fast->collect_contacts(c_fast, t_fast);
-    compare_sinks(w, "collect", c_ref, c_fast);
-    compare_tally(w, t_ref, t_fast, true, false);
-    expect_counts_equal(t_ref, t_fast, true, -1, reported);
-
-    // The laws' branches were exercised.
-    std::printf("%s: %lld contacts, %lld sliding, %lld clamped over the tallied steps; mean mu %.4g", lc.name,
-                static_cast<long long>(n_contacts), static_cast<long long>(n_sliding),
-                static_cast<long long>(n_clamped), n_contacts ? sum_mu / double(n_contacts) : 0.0);
-    if (!lc.v_c.empty())
-      std::printf("; %lld of %lld contacts above v_c", static_cast<long long>(weak.above_vc),
-                  static_cast<long long>(weak.touching));
-    std::printf("\n");
-    if (lc.model != "frictionless") {
-      EXPECT_GT(n_sliding, 0);
-    }
-    if (!lc.v_c.empty()) {
-      EXPECT_GT(weak.above_vc, weak.touching / 2) << "most contacts in the velocity-weakening branch";
-      EXPECT_GT(weak.touching - weak.above_vc, 0) << "and some on the plateau";
-    }
-    if (lc.limit_damping) {
-      EXPECT_GT(n_clamped, 0) << "limit_damping never clamped";
-    }
-
-    std::size_t checked = 0;
-    for (const auto& [name, rel] : w.rel) {
-      // both sinks (of the last step and of collect_contacts) share the tolerances "sink.*"
-      const bool sink = name.rfind("step_sink.", 0) == 0 || name.rfind("collect.", 0) == 0;
-      const std::string key = sink ? "sink" + name.substr(name.find('.')) : name;
-      const auto it = std::find_if(measured.begin(), measured.end(), [&](const Measured& m) { return key == m.name; });
-      ASSERT_NE(it, measured.end()) << name;
-      const double tol = 100 * it->value[c];
-      std::printf("  %-22s %.3e (tolerance %.1e)\n", name.c_str(), rel, tol);
-      EXPECT_LE(rel, tol) << name;
-      ++checked;
-    }
-    EXPECT_EQ(checked, measured.size() + 5);  // the five sink quantities twice
-  }
+  for (std::size_t c = 0; c < kCases.size(); ++c) match_one_law(dir, c);
   std::printf("MatchesTheReferenceKernel: %.2f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (!HasFailure()) clean_up(dir);

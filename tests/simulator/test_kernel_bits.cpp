@@ -20,6 +20,34 @@
 using namespace sim;
 using namespace kerneltest;
 
+namespace {
+
+// Run "t<nt>" in dir has the final state, samples and snapshots of the one-thread run.
+void expect_same_run(const fs::path& dir, int nt, const formats::CheckpointData& ck1, const formats::RecordReader& r1) {
+  SCOPED_TRACE("run.threads=" + std::to_string(nt));
+  const std::string name = "t" + std::to_string(nt);
+  expect_same_state(ck1, formats::read_checkpoint((dir / (name + ".ckpt.h5")).string()));
+  formats::RecordReader r((dir / (name + ".h5")).string());
+  ASSERT_EQ(r1.n_samples(), r.n_samples());
+  EXPECT_EQ(r1.sample_stage(), r.sample_stage());
+  for (const auto& spec : formats::kObservables) {  // n_C, rho_EE, the energy columns and all others
+    const auto a = r1.observable(spec.name), b = r.observable(spec.name);
+    EXPECT_EQ(a.step, b.step) << spec.name;
+    EXPECT_EQ(a.value, b.value) << spec.name;
+  }
+  ASSERT_EQ(r1.n_snapshots(), r.n_snapshots());
+  EXPECT_EQ(r1.snapshot_steps(), r.snapshot_steps());
+  for (std::size_t k = 0; k < r1.n_snapshots(); ++k) {
+    const formats::Snapshot x = r1.snapshot(k), y = r.snapshot(k);
+    EXPECT_EQ(x.position, y.position) << "snapshot " << k;
+    EXPECT_EQ(x.velocity, y.velocity) << "snapshot " << k;
+    EXPECT_EQ(x.spin, y.spin) << "snapshot " << k;
+    expect_same_rows(x, y, "snapshot " + std::to_string(k));
+  }
+}
+
+}  // namespace
+
 // Whole runs of the tiny scene with 1, 2 and 3 threads (adaptive: the engine may run steps on
 // one thread) give the same bits: final checkpoint, every sample row and every snapshot. Then
 // engines on the sheared state with adaptive_threads = false (every step on all threads; no
@@ -38,35 +66,7 @@ TEST(FastKernel, RecordsAreBitIdenticalForOneTwoAndThreeThreads) {
   formats::RecordReader r1((dir / "t1.h5").string());
   ASSERT_GT(r1.n_samples(), 10u);
   ASSERT_GT(r1.n_snapshots(), 1u);
-  for (int nt : {2, 3}) {
-    SCOPED_TRACE("run.threads=" + std::to_string(nt));
-    const std::string name = "t" + std::to_string(nt);
-    expect_same_state(ck1, formats::read_checkpoint((dir / (name + ".ckpt.h5")).string()));
-    formats::RecordReader r((dir / (name + ".h5")).string());
-    ASSERT_EQ(r1.n_samples(), r.n_samples());
-    EXPECT_EQ(r1.sample_stage(), r.sample_stage());
-    for (const auto& spec : formats::kObservables) {  // n_C, rho_EE, the energy columns and all others
-      const auto a = r1.observable(spec.name), b = r.observable(spec.name);
-      EXPECT_EQ(a.step, b.step) << spec.name;
-      EXPECT_EQ(a.value, b.value) << spec.name;
-    }
-    ASSERT_EQ(r1.n_snapshots(), r.n_snapshots());
-    EXPECT_EQ(r1.snapshot_steps(), r.snapshot_steps());
-    for (std::size_t k = 0; k < r1.n_snapshots(); ++k) {
-      const formats::Snapshot x = r1.snapshot(k), y = r.snapshot(k);
-      EXPECT_EQ(x.position, y.position) << "snapshot " << k;
-      EXPECT_EQ(x.velocity, y.velocity) << "snapshot " << k;
-      EXPECT_EQ(x.spin, y.spin) << "snapshot " << k;
-      EXPECT_EQ(x.ci, y.ci) << "snapshot " << k;
-      EXPECT_EQ(x.cj, y.cj) << "snapshot " << k;
-      EXPECT_EQ(x.delta, y.delta) << "snapshot " << k;
-      EXPECT_EQ(x.f_n, y.f_n) << "snapshot " << k;
-      EXPECT_EQ(x.f_t, y.f_t) << "snapshot " << k;
-      EXPECT_EQ(x.xi, y.xi) << "snapshot " << k;
-      EXPECT_EQ(x.e_n, y.e_n) << "snapshot " << k;
-      EXPECT_EQ(x.sliding, y.sliding) << "snapshot " << k;
-    }
-  }
+  for (int nt : {2, 3}) expect_same_run(dir, nt, ck1, r1);
   {  // the snapshots hold contacts (the sinks ran)
     const formats::Snapshot last = r1.snapshot(r1.n_snapshots() - 1);
     EXPECT_GT(last.ci.size(), 100u);
@@ -112,14 +112,7 @@ TEST(FastKernel, RecordsAreBitIdenticalForOneTwoAndThreeThreads) {
     EXPECT_EQ(a.e->list.m_j, b.e->list.m_j);
     EXPECT_EQ(a.e->list.m_xi, b.e->list.m_xi);
     EXPECT_EQ(a.tallies, b.tallies);
-    EXPECT_EQ(a.sinks.ci, b.sinks.ci);
-    EXPECT_EQ(a.sinks.cj, b.sinks.cj);
-    EXPECT_EQ(a.sinks.delta, b.sinks.delta);
-    EXPECT_EQ(a.sinks.f_n, b.sinks.f_n);
-    EXPECT_EQ(a.sinks.f_t, b.sinks.f_t);
-    EXPECT_EQ(a.sinks.xi, b.sinks.xi);
-    EXPECT_EQ(a.sinks.e_n, b.sinks.e_n);
-    EXPECT_EQ(a.sinks.sliding, b.sinks.sliding);
+    expect_same_rows(a.sinks, b.sinks, "sinks");
   }
   std::printf("RecordsAreBitIdentical: runs %.2f s, total %.2f s\n", t_runs,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -179,6 +179,35 @@ TEST(LammpsParity, ShearedPackingStepsLikeGranHertzHistory) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+namespace {
+
+// Wall loads: the force on each wall sphere, and each wall's total, ours against LAMMPS's.
+struct WallLoads {
+  double worst_f = 0, f_scale = 0, damp_on_walls = 0, worst_total = 0, total_scale = 0;
+};
+WallLoads wall_loads(const Engine& e, const std::map<std::int64_t, Vec3>& f_lmp) {
+  WallLoads r;
+  Vec3 total_ours[2] = {Vec3::Zero(), Vec3::Zero()}, total_lmp[2] = {Vec3::Zero(), Vec3::Zero()};
+  for (std::size_t k = e.p.n_mobile; k < e.p.size(); ++k) {
+    const auto it = f_lmp.find(e.p.id[k]);
+    EXPECT_NE(it, f_lmp.end()) << "wall sphere id " << e.p.id[k] << " missing from the dump";
+    if (it == f_lmp.end()) continue;
+    r.worst_f = std::max(r.worst_f, (it->second - e.p.f[k]).norm());
+    r.f_scale = std::max(r.f_scale, e.p.f[k].norm());
+    r.damp_on_walls = std::max(r.damp_on_walls, e.p.f_damp[k].norm());
+    const int side = e.p.is_top(k) ? 1 : 0;
+    total_ours[side] += e.p.f[k];
+    total_lmp[side] += it->second;
+  }
+  for (int side = 0; side < 2; ++side) {
+    r.worst_total = std::max(r.worst_total, (total_lmp[side] - total_ours[side]).norm());
+    r.total_scale = std::max(r.total_scale, total_ours[side].norm());
+  }
+  return r;
+}
+
+}  // namespace
+
 // Damping on, walls moving: a briefly sheared tiny packing (CH law, tau = 1e-3 s, the paper's
 // value) handed to LAMMPS with bench/lammps/in.parity_damped, which weighs the wall spheres
 // like the mobile ones and moves them without fix freeze, so that meff = m/2 on every contact
@@ -238,24 +267,9 @@ TEST(LammpsParity, DampedShearWithMassiveMovingWallsStepsLikeGranHertzHistory) {
   const Differences d = mobile_differences(out, *e, box, x_start);
   ASSERT_EQ(d.n_mobile, e->p.n_mobile);
 
-  // Wall loads: the force on each wall sphere, and each wall's total.
-  double worst_f = 0, f_scale = 0, damp_on_walls = 0;
-  Vec3 total_ours[2] = {Vec3::Zero(), Vec3::Zero()}, total_lmp[2] = {Vec3::Zero(), Vec3::Zero()};
-  for (std::size_t k = e->p.n_mobile; k < e->p.size(); ++k) {
-    const auto it = f_lmp.find(e->p.id[k]);
-    ASSERT_NE(it, f_lmp.end()) << "wall sphere id " << e->p.id[k] << " missing from the dump";
-    worst_f = std::max(worst_f, (it->second - e->p.f[k]).norm());
-    f_scale = std::max(f_scale, e->p.f[k].norm());
-    damp_on_walls = std::max(damp_on_walls, e->p.f_damp[k].norm());
-    const int side = e->p.is_top(k) ? 1 : 0;
-    total_ours[side] += e->p.f[k];
-    total_lmp[side] += it->second;
-  }
-  double worst_total = 0, total_scale = 0;
-  for (int side = 0; side < 2; ++side) {
-    worst_total = std::max(worst_total, (total_lmp[side] - total_ours[side]).norm());
-    total_scale = std::max(total_scale, total_ours[side].norm());
-  }
+  const WallLoads wl = wall_loads(*e, f_lmp);
+  const double worst_f = wl.worst_f, f_scale = wl.f_scale, damp_on_walls = wl.damp_on_walls;
+  const double worst_total = wl.worst_total, total_scale = wl.total_scale;
 
   // Tolerances: those of the undamped test, for agreement to rounding rather than bit
   // identity (the two codes order their sums differently). Measured here over 200 steps:
