@@ -180,6 +180,36 @@ TEST(DryRun, PaperSceneFromTheCommandLinePrintsTheDerivedValuesAndWritesNothing)
   EXPECT_GT(num(d, "simulated_time"), 30 * z0 / 0.001);
 }
 
+// The defaults that --help shows are one valid scene: a dry run with no option but --dry-run
+// passes validation, and giving every option explicitly at the value --help prints for it
+// resolves to the same scene (the same resolved options and derived values).
+TEST(DryRun, HelpDefaultsAreAValidSceneAndRunAsShown) {
+  TempDir dir;
+  const Result bare = shearsim("--dry-run", dir);
+  ASSERT_EQ(bare.rc, 0) << bare.err;
+  const Result help = shearsim("--help", dir);
+  ASSERT_EQ(help.rc, 0) << help.err;
+  std::istringstream in(help.out);
+  std::string line, args;
+  int n = 0;
+  while (std::getline(in, line)) {
+    // "  --section.key arg (=value)  description": a scene option and its default
+    const auto dash = line.find("  --");
+    const auto open = line.find(" arg (=");
+    if (dash != 0 || open == std::string::npos || line.find('.') > open) continue;
+    const auto close = line.find(')', open);
+    ASSERT_NE(close, std::string::npos) << line;
+    const std::string name = line.substr(2, open - 2), value = line.substr(open + 7, close - open - 7);
+    args += " '" + name + "=" + value + "'";
+    ++n;
+  }
+  EXPECT_GT(n, 40) << "options with defaults found in --help";
+  const Result all = shearsim("--dry-run" + args, dir);
+  ASSERT_EQ(all.rc, 0) << all.err;
+  EXPECT_EQ(all.out, bare.out);
+  EXPECT_TRUE(fs::is_empty(dir.cwd()));
+}
+
 TEST(DryRun, ZeroFollowsPhiAndItsConvention) {
   const double area = 0.12 * 0.08;
   // the paper convention at 0.671 (as on the command line above), at 0.622, and mobile at 0.671
