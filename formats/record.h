@@ -119,6 +119,7 @@ struct Snapshot : ContactRows {
   std::vector<double> position;  // N*3, m, unwrapped
   std::vector<double> velocity;  // N*3, m/s
   std::vector<double> spin;      // N*3, rad/s (angular velocity)
+  std::int64_t window = -1;      // event window id (from 0), -1 for a periodic snapshot
 };
 
 // Calls f(dataset, name, field) for the per-particle arrays of a snapshot (each 3 N values).
@@ -174,6 +175,8 @@ class RecordReader {
   std::vector<std::int32_t> sample_stage() const;
   std::size_t n_snapshots() const;
   std::vector<std::int64_t> snapshot_steps() const;
+  // Event window of every snapshot (-1: periodic; all -1 for records written before windows).
+  std::vector<std::int64_t> snapshot_windows() const;
   Snapshot snapshot(std::size_t k) const;
   // Lookup of a parameter ("section", "key"); throws FormatError naming it if absent.
   const Parameter& parameter(const std::string& section, const std::string& key) const;

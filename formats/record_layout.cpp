@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 #include "formats/h5.h"
@@ -221,6 +222,7 @@ OpenRecord open_record(const std::string& path) {
   h.n_mobile = f.open_group(kGroupParticles).int_attr(kAttrNMobile);
 
   for (std::size_t k = 0; k < kRecordDatasetCount; ++k) {
+    if (k >= kDsFirstOptional && !f.exists(kRecordDatasets[k].path)) continue;  // an older record
     r.ds[k] = f.open_dataset(kRecordDatasets[k].path);
     r.ds[k].check_type(kRecordDatasets[k].type);
   }
@@ -240,7 +242,8 @@ OpenRecord open_record(const std::string& path) {
                                 ", " + std::to_string(counts[2]) + "}");
   r.counts = {static_cast<hsize_t>(counts[0]), static_cast<hsize_t>(counts[1]), static_cast<hsize_t>(counts[2])};
 
-  for (std::size_t k = 0; k < kRecordDatasetCount; ++k) check_rows(r.ds[k], kRecordDatasets[k].shape, n, r.counts);
+  for (std::size_t k = 0; k < kRecordDatasetCount; ++k)
+    if (r.ds[k].valid()) check_rows(r.ds[k], kRecordDatasets[k].shape, n, r.counts);
   for (std::size_t k = 0; k < kObsCount; ++k) {
     if (k >= kObsFirstOptional && !f.exists(observable_path(k, "value"))) continue;  // an older record
     r.obs[k] = f.open_dataset(observable_path(k, "value"));
@@ -281,6 +284,12 @@ OpenRecord open_record(const std::string& path) {
     r.ds[kDsContactCount].fail("the counts add up to " + std::to_string(expect) + " contact rows, " +
                                kRecordDatasets[kDsFlushedCounts].path + " says " + std::to_string(r.counts.contacts));
   return r;
+}
+
+void fill_optional(h5::Dataset& d, std::size_t k, hsize_t rows) {
+  if (k != kDsSnapWindow) throw std::logic_error("fill_optional: no default for dataset " + std::to_string(k));
+  const std::vector<std::int64_t> periodic(rows, -1);
+  d.append(periodic.data(), rows);
 }
 
 // Length of the prefix of a non-decreasing step sequence with step <= last_step.

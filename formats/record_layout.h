@@ -42,7 +42,11 @@ hsize_t count_for(Shape s, const Counts& c);
 void validate_header(const std::string& path, const RecordHeader& h);
 // Every group, dataset and attribute of a new record, from the schema table.
 void create_layout(h5::File& f, const RecordHeader& h);
+// Opens and checks a record; an optional dataset (kDsFirstOptional on) it lacks stays invalid.
 OpenRecord open_record(const std::string& path);
+// Appends rows of an optional dataset's value for records written before it existed (the
+// event window: -1, periodic).
+void fill_optional(h5::Dataset& d, std::size_t k, hsize_t rows);
 // Length of the prefix of a non-decreasing step sequence with step <= last_step.
 hsize_t kept_rows(const std::vector<std::int64_t>& steps, std::int64_t last_step);
 void sync_parent_dir(const std::string& path);

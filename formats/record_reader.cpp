@@ -65,6 +65,12 @@ std::size_t RecordReader::n_snapshots() const { return m_impl->rec.counts.frames
 
 std::vector<std::int64_t> RecordReader::snapshot_steps() const { return m_impl->rec.snap_step; }
 
+std::vector<std::int64_t> RecordReader::snapshot_windows() const {
+  const OpenRecord& r = m_impl->rec;
+  if (!r.ds[kDsSnapWindow].valid()) return std::vector<std::int64_t>(r.counts.frames, -1);
+  return r.ds[kDsSnapWindow].read_rows<std::int64_t>(0, r.counts.frames);
+}
+
 Snapshot RecordReader::snapshot(std::size_t k) const {
   const OpenRecord& r = m_impl->rec;
   if (k >= r.counts.frames)
@@ -74,6 +80,7 @@ Snapshot RecordReader::snapshot(std::size_t k) const {
   s.step = r.snap_step[k];
   s.time = r.ds[kDsSnapTime].read_rows<double>(k, 1)[0];
   s.strain = r.ds[kDsSnapStrain].read_rows<double>(k, 1)[0];
+  s.window = r.ds[kDsSnapWindow].valid() ? r.ds[kDsSnapWindow].read_rows<std::int64_t>(k, 1)[0] : -1;
   for_each_particle_field(s, [&](RecordDataset d, const char*, auto& v) {
     v = r.ds[d].read_rows<typename std::decay_t<decltype(v)>::value_type>(k, 1);
   });

@@ -136,7 +136,10 @@ std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std:
       const DatasetSpec& s = kRecordDatasets[k];
       if (!is_time_dependent(s.shape)) continue;
       h5::Dataset d = dst.open_dataset(s.path);
-      d.append_rows_from(src.ds[k], count_for(s.shape, keep));
+      if (src.ds[k].valid())
+        d.append_rows_from(src.ds[k], count_for(s.shape, keep));
+      else
+        fill_optional(d, k, count_for(s.shape, keep));
     }
     for (std::size_t k = 0; k < kObsCount; ++k) {
       if (!src.obs[k].valid())
@@ -235,6 +238,7 @@ void RecordWriter::append_snapshot(const Snapshot& s) {
   w.ds[kDsSnapStep].append(&s.step, 1);
   w.ds[kDsSnapTime].append(&s.time, 1);
   w.ds[kDsSnapStrain].append(&s.strain, 1);
+  w.ds[kDsSnapWindow].append(&s.window, 1);
   for_each_particle_field(s, [&](RecordDataset d, const char*, const auto& v) { w.ds[d].append(v.data(), 1); });
   w.ds[kDsContactOffset].append(&offset, 1);
   w.ds[kDsContactCount].append(&count, 1);

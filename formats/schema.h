@@ -248,8 +248,14 @@ enum RecordDataset : std::size_t {
   kDsContactEN,
   kDsContactSliding,
   kDsFlushedCounts,
+  kDsSnapWindow,
   kRecordDatasetCount
 };
+
+// Datasets from kDsFirstOptional on were added after records were first written: a reader
+// accepts a record without them (snapshots then read as periodic, window -1), and a resumed
+// record gains them; a writer always writes all of them.
+inline constexpr std::size_t kDsFirstOptional = kDsSnapWindow;
 
 inline constexpr std::array<DatasetSpec, kRecordDatasetCount> kRecordDatasets = {{
     {"/particles/all/box/edges", DType::kFloat64, Shape::kThree, "m", "box spans {X0, Y0, 0}; z is bounded by the walls (boundary 'none')"},
@@ -276,6 +282,8 @@ inline constexpr std::array<DatasetSpec, kRecordDatasetCount> kRecordDatasets = 
     {"/contacts/e_n", DType::kFloat64, Shape::kC, "J", "normal elastic energy sqrt(R_ij) K_N delta^2.5 / 2.5"},
     {"/contacts/sliding", DType::kUInt8, Shape::kC, "1", "1 if the Coulomb cap was active"},
     {"/flushed_counts", DType::kInt64, Shape::kThree, "1", "{S, F, C} durable at the last flush; rows past these are ignored by readers"},
+    {"/particles/all/event_window/value", DType::kInt64, Shape::kF, "1",
+     "event window of each snapshot: the id (from 0) of the online quake trigger's window it belongs to; -1 = a periodic snapshot"},
 }};
 
 // Extra names of shared datasets (HDF5 hard links: one object, several paths).

@@ -16,6 +16,8 @@ add_library(simcore STATIC
   config/config.cpp
   config/ini.cpp
   record/recorder.cpp
+  record/quake_trigger.cpp
+  record/event_windows.cpp
   protocol/scene.cpp
   protocol/protocol.cpp
   app/run.cpp

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,7 +38,9 @@ Selection select_events(const std::string& input, const formats::Catalog& c, con
   const std::size_t n_events = c.events.size();
   auto reason_of = [&](std::size_t k) {
     const formats::CatalogEvent& e = c.events[k];
-    return missing_snapshot_reason(e.snapshot_before, e.snapshot_after, e.step_minus, e.step_plus, run.snapshot_steps);
+    const std::string missing =
+        missing_snapshot_reason(e.snapshot_before, e.snapshot_after, e.step_minus, e.step_plus, run.snapshot_steps);
+    return missing.empty() ? outside_windows_reason(e.snapshot_before, e.snapshot_after, run.snapshot_windows) : missing;
   };
   Selection s;
   if (o.all_events) {
@@ -102,7 +105,8 @@ double max_displacement(const EventFrames& f) {
 }
 
 // An exported event's row of export.json.
-Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames& f, const std::string& stem) {
+Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames& f, const std::string& stem,
+               const std::vector<std::int64_t>& windows) {
   Json j;
   j["index"] = k;
   j["type"] = static_cast<int>(e.type);
@@ -117,6 +121,10 @@ Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames
   j["energy_drop_J"] = e.energy_drop_J;
   j["snapshot_before"] = e.snapshot_before;
   j["snapshot_after"] = e.snapshot_after;
+  if (const std::int64_t w = event_window(e.snapshot_before, e.snapshot_after, windows); w >= 0)
+    j["window"] = w;
+  else
+    j["window"] = nullptr;
   j["snapshot_step_before"] = f.before.step;
   j["snapshot_step_after"] = f.after.step;
   j["snapshot_time_before"] = f.before.time;
@@ -135,7 +143,7 @@ Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames
 
 // Stages the three files of each chosen event in dir and returns their rows of export.json.
 Json stage_events(const std::string& input, const formats::Catalog& c, const std::vector<std::size_t>& chosen,
-                  const fs::path& dir, OutputSet& out) {
+                  const std::vector<std::int64_t>& windows, const fs::path& dir, OutputSet& out) {
   const formats::RecordReader reader(input);
   std::map<std::int64_t, formats::Snapshot> cache;  // the snapshots of the last event: its
                                                     // after is often the next one's before
@@ -161,7 +169,7 @@ Json stage_events(const std::string& input, const formats::Catalog& c, const std
     out.stage_text((dir / (stem + ".xyz")).string(), event_extxyz(f));
     out.stage_text((dir / (stem + ".dump")).string(), event_dump(f));
     out.stage_text((dir / (stem + ".contacts.dump")).string(), event_dump_local(f));
-    rows.push_back(event_json(e, k, f, stem));
+    rows.push_back(event_json(e, k, f, stem, windows));
   }
   return rows;
 }
@@ -169,7 +177,7 @@ Json stage_events(const std::string& input, const formats::Catalog& c, const std
 void report_skipped(const Selection& s, std::size_t n_events) {
   if (s.skipped.empty()) return;
   std::string line = "quakes export: skipped " + std::to_string(s.skipped.size()) + " of " + std::to_string(n_events) +
-                     " events without snapshots on both sides:";
+                     " events without snapshots on both sides or outside the event windows:";
   for (std::size_t i = 0; i < s.skipped.size(); ++i)
     line += (i ? "; " : " ") + std::string("event ") + std::to_string(s.skipped[i].first) + " (" + s.skipped[i].second + ")";
   std::fprintf(stderr, "%s\n", line.c_str());
@@ -192,10 +200,15 @@ void cmd_export(const Options& o) {
   j["n_events"] = n_events;
   j["n_exported"] = s.chosen.size();
   j["n_skipped"] = s.skipped.size();
+  {
+    std::set<std::int64_t> ids(a.run.snapshot_windows.begin(), a.run.snapshot_windows.end());
+    ids.erase(-1);
+    j["n_event_windows"] = ids.size();
+  }
   j["selection"] = o.all_events ? std::string("all") : "event " + std::to_string(o.event);
   {
     OutputSet out;
-    j["events"] = stage_events(input, c, s.chosen, dir.path(), out);
+    j["events"] = stage_events(input, c, s.chosen, a.run.snapshot_windows, dir.path(), out);
     Json skipped = Json::array();
     for (const auto& [k, why] : s.skipped) skipped.push_back(Json{{"index", k}, {"reason", why}});
     j["skipped"] = std::move(skipped);

@@ -252,6 +252,26 @@ std::string missing_snapshot_reason(std::int64_t snapshot_before, std::int64_t s
   return "";
 }
 
+std::int64_t event_window(std::int64_t snapshot_before, std::int64_t snapshot_after,
+                          const std::vector<std::int64_t>& windows) {
+  if (snapshot_before < 0 || snapshot_after < 0) return -1;
+  const auto b = static_cast<std::size_t>(snapshot_before), a = static_cast<std::size_t>(snapshot_after);
+  if (a >= windows.size() || b >= windows.size()) return -1;
+  return windows[b] >= 0 && windows[b] == windows[a] ? windows[b] : -1;
+}
+
+std::string outside_windows_reason(std::int64_t snapshot_before, std::int64_t snapshot_after,
+                                   const std::vector<std::int64_t>& windows) {
+  if (snapshot_before < 0 || snapshot_after < 0) return "";  // missing_snapshot_reason says why
+  if (event_window(snapshot_before, snapshot_after, windows) >= 0) return "";
+  const std::int64_t wb = windows.at(static_cast<std::size_t>(snapshot_before));
+  const std::int64_t wa = windows.at(static_cast<std::size_t>(snapshot_after));
+  if (wb < 0 && wa < 0) return "";
+  auto where = [](std::int64_t w) { return w < 0 ? std::string("a periodic one") : "in window " + std::to_string(w); };
+  return "no event window holds it: the snapshot before is " + where(wb) + ", the one after " + where(wa) +
+         " (the online trigger did not fire on it, or its window ended before t+)";
+}
+
 std::string export_readme() {
   return R"(Particles of quake events, written by `quakes export` (see quakes/README.md).
 

@@ -83,6 +83,16 @@ std::string event_extxyz(const EventFrames& f);
 std::string event_dump(const EventFrames& f);
 std::string event_dump_local(const EventFrames& f);
 
+// The event window (its id, from 0) that holds both snapshots around an event, or -1: the
+// snapshots are periodic ones, lie in two windows, or one is missing. windows: the record's
+// /particles/all/event_window per snapshot (RecordReader::snapshot_windows).
+std::int64_t event_window(std::int64_t snapshot_before, std::int64_t snapshot_after,
+                          const std::vector<std::int64_t>& windows);
+// Why an event of a record with event windows is not held by one ("" when it is, or when its
+// snapshots around it are both periodic ones, which show it at the periodic cadence).
+std::string outside_windows_reason(std::int64_t snapshot_before, std::int64_t snapshot_after,
+                                   const std::vector<std::int64_t>& windows);
+
 // Why an event cannot be exported ("" when it can): the catalog's snapshot indices are -1.
 std::string missing_snapshot_reason(std::int64_t snapshot_before, std::int64_t snapshot_after,
                                     std::int64_t step_minus, std::int64_t step_plus,

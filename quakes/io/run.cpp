@@ -52,6 +52,7 @@ Run read_run(const std::string& path) {
   require_finite(r.time, "time");
 
   r.snapshot_steps = reader.snapshot_steps();
+  r.snapshot_windows = reader.snapshot_windows();
   const formats::RecordHeader& h = reader.header();
   r.box_x = h.box_x;
   r.box_y = h.box_y;

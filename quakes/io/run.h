@@ -31,6 +31,7 @@ struct Run {
   std::vector<std::int64_t> step;   // global step of each shear sample
   std::vector<double> time, strain, n_C, rho_EE, shear_stress, inertia_number, mean_mu, frac_sliding;
   std::vector<std::int64_t> snapshot_steps;  // every snapshot of the record, in order
+  std::vector<std::int64_t> snapshot_windows;  // their event windows (-1: periodic)
   double box_x = 0, box_y = 0, z0 = 0;       // m
   double volume = 0;                         // m^3
   std::string z0_source;                     // "parameters/derived/z0" or "mean top_wall_z"

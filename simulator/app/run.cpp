@@ -212,7 +212,7 @@ void fresh_start(const Cli& cli, RunStart& r) {
     w = std::make_unique<formats::RecordWriter>(c.output, make_header(c, r.ini, e.p, e.box));
   r.rec = std::make_unique<Recorder>(c, std::move(w));
   ContactSink sink;
-  if (r.rec->wants_snapshot(0)) {
+  if (r.rec->wants_snapshot(0, kStageCompress)) {
     StepTally t;
     e.collect_contacts(sink, t);
   }
@@ -263,6 +263,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   const std::int64_t step0 = r.engine->step_count;
   const double strain0 = r.rs.strain;
   run_protocol(r.engine, segments, r.rs, *r.rec, io);
+  if (r.rs.segment >= static_cast<std::int32_t>(segments.size())) r.rec->finish();
   r.rec->flush();
   RunSummary summary;
   summary.steps = r.engine->step_count - step0;

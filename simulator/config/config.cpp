@@ -93,9 +93,21 @@ std::vector<OptionSpec> option_table(Config& c) {
       {"output.sample_strain", &c.sample_strain, "1", "> 0 with dt = auto, else 0",
        "dt = auto: strain between the shear stage's samples"},
       {"output.snapshot_every", &c.snapshot_every, "steps", ">= 0 (0: none)", "interval of full snapshots"},
+      {"output.event_snapshot_every", &c.event_snapshot_every, "steps", ">= 0 (0: no event windows)",
+       "interval of the shear stage's held snapshots, written only around the trigger's quakes"},
+      {"output.event_window_before", &c.event_window_before, "1", ">= 0",
+       "strain of held snapshots written when the trigger fires"},
+      {"output.event_window_after", &c.event_window_after, "1", ">= 0", "strain of snapshots written after it"},
       {"output.checkpoint_every", &c.checkpoint_every, "steps", ">= 0 (0: stage ends only)", "interval of checkpoints"},
       {"output.checkpoint", &c.checkpoint, "", "path", "checkpoint file (default <file>.ckpt.h5)"},
       {"output.progress_seconds", &c.progress_seconds, "s", ">= 0 (0: quiet)", "wall time between progress lines"},
+      {"trigger.dt_q", &c.trigger_dt_q, "1", "> 0", "event windows: strain of the trigger's n_C increments"},
+      {"trigger.threshold", &c.trigger_threshold, "1", "> 0",
+       "event windows: jump in noise scales (1.4826 running MAD of dn_C) that fires the trigger"},
+      {"trigger.merge_gap", &c.trigger_merge_gap, "1", ">= 0", "event windows: strain within which same-sign jumps are one"},
+      {"trigger.history", &c.trigger_history, "1", "10 to 1000000", "event windows: increments of the running median and MAD"},
+      {"trigger.warmup", &c.trigger_warmup, "1", "10 to trigger.history",
+       "event windows: increments seen before the trigger may fire"},
       {"start.file", &c.start_file, "", "path", "start from this packing instead of generating one"},
       {"start.format", &c.start_format, "", "lammps | extxyz | checkpoint",
        "format of start.file (checkpoint: the state of a shearsim checkpoint, e.g. a shared preparation)"},
@@ -368,6 +380,24 @@ void validate_integration(Config& c) {
 
 // [neighbour], [limits], [output] (no output over another or over the start file), [run],
 // [start] and scene.phi_convention.
+void validate_event_windows(Config& c) {
+  if (c.event_snapshot_every < 0)
+    bad("output.event_snapshot_every", ">= 0 steps", std::to_string(c.event_snapshot_every));
+  require(c.event_window_before >= 0, "output.event_window_before", ">= 0", c.event_window_before);
+  require(c.event_window_after >= 0, "output.event_window_after", ">= 0", c.event_window_after);
+  require(c.trigger_dt_q > 0, "trigger.dt_q", "> 0", c.trigger_dt_q);
+  require(c.trigger_threshold > 0, "trigger.threshold", "> 0", c.trigger_threshold);
+  require(c.trigger_merge_gap >= 0, "trigger.merge_gap", ">= 0", c.trigger_merge_gap);
+  if (c.trigger_history < 10 || c.trigger_history > 1000000)
+    bad("trigger.history", "in [10, 1000000]", std::to_string(c.trigger_history));
+  if (c.trigger_warmup < 10 || c.trigger_warmup > c.trigger_history)
+    bad("trigger.warmup", "in [10, trigger.history = " + std::to_string(c.trigger_history) + "]",
+        std::to_string(c.trigger_warmup));
+  if (c.event_snapshot_every > 0 && c.sample_every == 0 && !c.dt_auto)
+    bad("output.event_snapshot_every", "0 when output.sample_every = 0 (the trigger reads the shear samples)",
+        std::to_string(c.event_snapshot_every));
+}
+
 void validate_outputs_and_run(Config& c) {
   require(c.skin > 0, "neighbour.skin", "> 0 m", c.skin);
   require(c.max_overlap_ratio > 0 && c.max_overlap_ratio < 1, "limits.max_overlap_ratio", "in (0, 1)", c.max_overlap_ratio);
@@ -435,6 +465,7 @@ void validate(Config& c) {
   validate_protocol(c);
   validate_integration(c);
   validate_outputs_and_run(c);
+  validate_event_windows(c);
   if (c.start_file.empty()) {  // a start file's Z0 and Vc come with the scene (scene_from_file)
     derive_generated_geometry(c);
     derive_v_c(c);

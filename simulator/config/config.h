@@ -56,9 +56,18 @@ struct Config {
   std::int64_t sample_every = 1000;      // steps; 0 = no time series
   double sample_strain = 0;              // strain between shear-stage samples (integration.dt = auto)
   std::int64_t snapshot_every = 0;       // steps; 0 = no snapshots
+  std::int64_t event_snapshot_every = 0; // steps between held snapshots of the shear stage; 0 = no event windows
+  double event_window_before = 0.012;    // strain of held snapshots written when the trigger fires
+  double event_window_after = 0.012;     // strain of snapshots written after it
   std::int64_t checkpoint_every = 0;     // steps; 0 = only at stage ends
   std::string checkpoint = "";           // path; "" = <output>.ckpt.h5
   double progress_seconds = 10;          // s of wall time between progress lines; 0 = quiet
+  // [trigger] the online quake trigger of the event windows (record/quake_trigger.h)
+  double trigger_dt_q = 0.006;           // strain of the n_C increments
+  double trigger_threshold = 5;          // noise scales (1.4826 running MAD)
+  double trigger_merge_gap = 0.003;      // strain within which same-sign jumps are one event
+  std::int64_t trigger_history = 2000;   // increments in the running median and MAD
+  std::int64_t trigger_warmup = 100;     // increments before the trigger may fire
   // [start]
   std::string start_file = "";           // LAMMPS data or extended XYZ; "" = generate
   std::string start_format = "lammps";   // lammps | extxyz

@@ -189,8 +189,8 @@ void segment_step(SegmentRun& run, Engine& e, RunState& rs, Recorder& rec, const
   }
   const std::int64_t next = e.step_count + 1;
   const bool sample_due = run.auto_dt && rs.interval_left == 1;
-  const bool snap = rec.wants_snapshot(next);
-  const bool tally = (run.auto_dt ? sample_due || snap : rec.wants_tally(next)) || next % io.monitor_every == 0;
+  const bool snap = rec.wants_snapshot(next, seg.stage);
+  const bool tally = (run.auto_dt ? sample_due || snap : rec.wants_tally(next, seg.stage)) || next % io.monitor_every == 0;
   if (snap) sink.clear();
   e.step(tally, snap ? &sink : nullptr);
   if (seg.end == Segment::End::kReachZ && std::abs(seg.target_z - e.walls.top_z) <= 1e-12 * seg.target_z)

@@ -52,7 +52,12 @@ AuditBalance balance(const Audit& a, const Energies& en) {
 }
 
 Recorder::Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer)
-    : m_config(c), m_writer(std::move(writer)), m_sample_every(c.sample_every), m_snapshot_every(c.snapshot_every) {}
+    : m_config(c),
+      m_writer(std::move(writer)),
+      m_sample_every(c.sample_every),
+      m_snapshot_every(c.snapshot_every),
+      m_events({c.event_snapshot_every, c.event_window_before, c.event_window_after},
+               {c.trigger_dt_q, c.trigger_threshold, c.trigger_merge_gap, c.trigger_history, c.trigger_warmup}) {}
 
 Energies Recorder::energies(const Engine& e) {
   Energies en;
@@ -155,23 +160,39 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     if (m_writer) m_writer->append_sample(step, e.time, row, stage);
     if (m_on_sample) m_on_sample(e, row);
     a.max_sqrt_dr = a.max_overlap = a.n_clamped = 0;
+    if (m_writer && stage == formats::kStageShear && m_events.active())
+      m_events.on_sample(strain, row[formats::kNC], *m_writer);
   }
-  if (m_writer && wants_snapshot(step) && sink) {
-    formats::Snapshot s;
-    const Particles& p = e.p;
-    s.step = step;
-    s.time = e.time;
-    s.strain = strain;
-    s.position.reserve(3 * p.size());
-    for (std::size_t k = 0; k < p.size(); ++k)
-      for (int d = 0; d < 3; ++d) {
-        s.position.push_back(p.x[k][d]);
-        s.velocity.push_back(p.v[k][d]);
-        s.spin.push_back(p.w[k][d]);
-      }
-    static_cast<formats::ContactRows&>(s) = *sink;
-    m_writer->append_snapshot(s);
+  if (m_writer && sink && wants_snapshot(step, stage)) {
+    formats::Snapshot s = snapshot(e, step, strain, *sink);
+    if (stage == formats::kStageShear && m_events.active())
+      m_events.on_snapshot(std::move(s), wants_periodic_snapshot(step), *m_writer);
+    else
+      m_writer->append_snapshot(s);
   }
+}
+
+formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink) {
+  formats::Snapshot s;
+  const Particles& p = e.p;
+  s.step = step;
+  s.time = e.time;
+  s.strain = strain;
+  s.position.reserve(3 * p.size());
+  s.velocity.reserve(3 * p.size());
+  s.spin.reserve(3 * p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      s.position.push_back(p.x[k][d]);
+      s.velocity.push_back(p.v[k][d]);
+      s.spin.push_back(p.w[k][d]);
+    }
+  static_cast<formats::ContactRows&>(s) = sink;
+  return s;
+}
+
+void Recorder::finish() {
+  if (m_writer) m_events.finish(*m_writer);
 }
 
 void Recorder::flush() {

@@ -23,6 +23,7 @@
 #include "formats/record.h"
 #include "simulator/config/config.h"
 #include "simulator/engine/engine.h"
+#include "simulator/record/event_windows.h"
 
 namespace sim {
 
@@ -70,9 +71,18 @@ class Recorder {
  public:
   Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer);
 
-  bool wants_tally(std::int64_t step) const { return wants_sample(step) || wants_snapshot(step); }
+  // Whether the step after which stage `stage` is at `step` needs statistics, a sample row, or
+  // the contacts of a snapshot (periodic, or held for the event windows in the shear stage).
+  bool wants_tally(std::int64_t step, std::int32_t stage) const {
+    return wants_sample(step) || wants_snapshot(step, stage);
+  }
   bool wants_sample(std::int64_t step) const { return m_sample_every > 0 && step % m_sample_every == 0; }
-  bool wants_snapshot(std::int64_t step) const { return m_snapshot_every > 0 && step % m_snapshot_every == 0; }
+  bool wants_snapshot(std::int64_t step, std::int32_t stage) const {
+    return wants_periodic_snapshot(step) || (stage == formats::kStageShear && m_events.wants_snapshot(step));
+  }
+  bool wants_periodic_snapshot(std::int64_t step) const {
+    return m_snapshot_every > 0 && step % m_snapshot_every == 0;
+  }
 
   // When a sample row is due: every output.sample_every steps (kSteps), or where the caller's
   // step control says (integration.dt = auto samples at fixed strain: kNow on the step that
@@ -82,16 +92,22 @@ class Recorder {
   void after_step(const Engine& e, Audit& audit, std::int32_t stage, double strain, double shear_rate,
                   const ContactSink* sink, SampleClock clock = SampleClock::kSteps);
   void flush();
+  // The end of the run: periodic snapshots still held for the event windows are written.
+  void finish();
+  const EventWindows& event_windows() const { return m_events; }
   // Also hands every sample row to this function (the accuracy study collects them so).
   void set_on_sample(std::function<void(const Engine&, const double*)> f) { m_on_sample = std::move(f); }
 
   static Energies energies(const Engine& e);
+  // A full snapshot of the engine's state with the contacts of sink.
+  static formats::Snapshot snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink);
   static double wall_power(const Engine& e);
 
  private:
   Config m_config;
   std::unique_ptr<formats::RecordWriter> m_writer;
   std::int64_t m_sample_every, m_snapshot_every;
+  EventWindows m_events;
   std::function<void(const Engine&, const double*)> m_on_sample;
 };
 

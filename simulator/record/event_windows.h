@@ -1,0 +1,56 @@
+// simulator/record/event_windows.h -- full snapshots kept only around the quakes.
+//
+// With output.event_snapshot_every > 0 a snapshot is taken at that dense cadence during the
+// shear stage, but held in memory: a ring of the snapshots of the last event_window_before
+// strain. When the online trigger (quake_trigger.h) fires, the held snapshots go to the record
+// tagged with a new window id, and every dense snapshot after them too, until the strain has
+// passed the trigger's by event_window_after (a trigger inside an open window extends it).
+// Held snapshots older than the ring's span are dropped, unless they are also periodic ones
+// (output.snapshot_every): those are written, untagged (-1), when they leave the ring, so that
+// the record's snapshots stay in step order.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <limits>
+
+#include "formats/record.h"
+#include "simulator/record/quake_trigger.h"
+
+namespace sim {
+
+struct EventWindowParams {
+  std::int64_t every = 0;  // steps between held snapshots; 0 = no event windows
+  double before = 0.012;   // strain kept before a trigger
+  double after = 0.012;    // strain written after it
+};
+
+class EventWindows {
+ public:
+  EventWindows(const EventWindowParams& w, const TriggerParams& t) : m_w(w), m_trigger(t) {}
+
+  bool active() const { return m_w.every > 0; }
+  bool wants_snapshot(std::int64_t step) const { return m_w.every > 0 && step % m_w.every == 0; }
+  // A shear-stage sample: the trigger's test, and a window opened or extended when it fires.
+  void on_sample(double strain, double n_C, formats::RecordWriter& out);
+  // A snapshot of the shear stage (dense, periodic or both): written into an open window, or held.
+  void on_snapshot(formats::Snapshot&& s, bool periodic, formats::RecordWriter& out);
+  // The end of the run: periodic snapshots still held are written.
+  void finish(formats::RecordWriter& out);
+
+  std::int64_t windows() const { return m_next; }
+  const QuakeTrigger& trigger() const { return m_trigger; }
+
+ private:
+  struct Held {
+    formats::Snapshot s;
+    bool periodic;
+  };
+  EventWindowParams m_w;
+  QuakeTrigger m_trigger;
+  std::deque<Held> m_ring;
+  std::int64_t m_current = -1, m_next = 0;
+  double m_open_until = -std::numeric_limits<double>::infinity();
+};
+
+}  // namespace sim
