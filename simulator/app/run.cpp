@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
 
 #include "formats/checkpoint.h"
+#include "formats/record.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/core/text.h"
 
@@ -168,6 +170,48 @@ struct RunStart {
   Rng rng{0};
 };
 
+// What a resumed run needs to continue its event windows: the record's header, its shear
+// samples up to the checkpoint, and the snapshots held at the checkpoint (beside it).
+struct EventState {
+  formats::RecordHeader header;
+  std::vector<double> strain, n_C;
+  std::vector<formats::Snapshot> held;
+};
+
+EventState event_state(const std::string& record, const std::string& checkpoint, std::int64_t step) {
+  EventState st;
+  {
+    const formats::RecordReader rd(record);
+    st.header = rd.header();
+    st.header.parameters.erase(std::remove_if(st.header.parameters.begin(), st.header.parameters.end(),
+                                              [](const formats::Parameter& p) { return p.section == "held"; }),
+                               st.header.parameters.end());
+    const std::vector<std::int32_t> stage = rd.sample_stage();
+    const formats::Series strain = rd.observable("strain"), n_C = rd.observable("n_C");
+    for (std::size_t k = 0; k < stage.size(); ++k)
+      if (stage[k] == kStageShear && strain.step[k] <= step) {
+        st.strain.push_back(strain.value[k]);
+        st.n_C.push_back(n_C.value[k]);
+      }
+  }
+  const std::string held = Recorder::held_path(checkpoint);
+  std::error_code ec;
+  if (!std::filesystem::exists(held, ec)) {
+    std::fprintf(stderr, "shearsim: %s is missing: a window opening within output.event_window_before strain of "
+                         "the resume lacks the snapshots before it\n", held.c_str());
+    return st;
+  }
+  const formats::RecordReader h(held);
+  if (h.parameter("held", "checkpoint_step").value != std::to_string(step)) {
+    std::fprintf(stderr, "shearsim: %s belongs to another checkpoint (step %s, this one %lld): its held snapshots "
+                         "are not used\n", held.c_str(), h.parameter("held", "checkpoint_step").value.c_str(),
+                 static_cast<long long>(step));
+    return st;
+  }
+  for (std::size_t k = 0; k < h.n_snapshots(); ++k) st.held.push_back(h.snapshot(k));
+  return st;
+}
+
 void resume_start(const Cli& cli, RunStart& r) {
   const formats::CheckpointData ck = formats::read_checkpoint(cli.resume);
   check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
@@ -188,9 +232,16 @@ void resume_start(const Cli& cli, RunStart& r) {
   r.rs.interval_left = ck.interval_steps_left;
   r.rs.intervals_done = ck.intervals_done;
   r.rs.audit.unpack(ck.accumulators);
+  const bool recording = c.sample_every > 0 || c.snapshot_every > 0;
+  EventState events;
+  if (recording && c.event_snapshot_every > 0) events = event_state(c.output, cli.resume, ck.step);
   std::unique_ptr<formats::RecordWriter> w;
-  if (c.sample_every > 0 || c.snapshot_every > 0) w = formats::RecordWriter::resume(c.output, ck.step);
+  if (recording) w = formats::RecordWriter::resume(c.output, ck.step);
   r.rec = std::make_unique<Recorder>(c, std::move(w));
+  if (recording && c.event_snapshot_every > 0) {
+    r.rec->set_header(events.header);
+    r.rec->restore_events(events.strain, events.n_C, std::move(events.held));
+  }
 }
 
 void fresh_start(const Cli& cli, RunStart& r) {
@@ -208,9 +259,10 @@ void fresh_start(const Cli& cli, RunStart& r) {
   e.spin_us = c.spin_us;
   e.setup_forces();
   std::unique_ptr<formats::RecordWriter> w;
-  if (c.sample_every > 0 || c.snapshot_every > 0)
-    w = std::make_unique<formats::RecordWriter>(c.output, make_header(c, r.ini, e.p, e.box));
+  const formats::RecordHeader header = make_header(c, r.ini, e.p, e.box);
+  if (c.sample_every > 0 || c.snapshot_every > 0) w = std::make_unique<formats::RecordWriter>(c.output, header);
   r.rec = std::make_unique<Recorder>(c, std::move(w));
+  r.rec->set_header(header);
   ContactSink sink;
   if (r.rec->wants_snapshot(0, kStageCompress)) {
     StepTally t;

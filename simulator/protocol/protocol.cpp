@@ -225,6 +225,7 @@ void segment_step(SegmentRun& run, Engine& e, RunState& rs, Recorder& rec, const
   if (io.checkpoint_path.empty()) throw NumericalError(std::string(err.what()) + " (stage " + seg.name + ")");
   if (finite) {
     const std::string failed = io.checkpoint_path + ".failed.h5";
+    rec.save_held(failed, e.step_count);
     save_checkpoint(e, rs, io, failed);
     where = "; the state at the failure is in " + failed;
   }
@@ -241,6 +242,7 @@ bool run_segment(SegmentRun& run, Engine& e, RunState& rs, Recorder& rec, const 
       if (io.checkpoint_every > 0 && !io.checkpoint_path.empty() && e.step_count % io.checkpoint_every == 0 &&
           !run.done(e, rs)) {
         rec.flush();
+        rec.save_held(io.checkpoint_path, e.step_count);
         save_checkpoint(e, rs, io, io.checkpoint_path);
         if (e.step_count == io.stop_at_step) return false;
       }
@@ -269,7 +271,10 @@ RunState leave_segment(const SegmentRun& run, const Engine& e, RunState& rs, Rec
   ++next.segment;
   next.segment_step = 0;
   next.interval_left = next.intervals_done = 0;
-  if (!io.checkpoint_path.empty()) save_checkpoint(e, next, io, io.checkpoint_path);
+  if (!io.checkpoint_path.empty()) {
+    rec.save_held(io.checkpoint_path, e.step_count);
+    save_checkpoint(e, next, io, io.checkpoint_path);
+  }
   if (io.progress_seconds > 0)
     std::fprintf(stderr, "[%s] done at step %lld, strain %.4f, z %.6f m\n", seg.name.c_str(),
                  static_cast<long long>(e.step_count), rs.strain, e.walls.top_z);

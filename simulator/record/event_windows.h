@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <vector>
 
 #include "formats/record.h"
 #include "simulator/record/quake_trigger.h"
@@ -38,10 +39,19 @@ class EventWindows {
   // The end of the run: periodic snapshots still held are written.
   void finish(formats::RecordWriter& out);
 
+  // For a checkpoint: copies of the held snapshots, window -1 for periodic ones, -2 for the others.
+  std::vector<formats::Snapshot> held() const;
+  // For a resume: the trigger and the windows brought to the checkpoint's state by the shear
+  // samples up to it (the same decisions as the run made), then the held snapshots put back.
+  void replay(const std::vector<double>& strain, const std::vector<double>& n_C);
+  void restore_held(std::vector<formats::Snapshot>&& held);
+
   std::int64_t windows() const { return m_next; }
   const QuakeTrigger& trigger() const { return m_trigger; }
 
  private:
+  // The trigger's test of a sample; true when it opens a new window.
+  bool fire(double strain, double n_C);
   struct Held {
     formats::Snapshot s;
     bool periodic;

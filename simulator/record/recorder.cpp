@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
@@ -189,6 +190,25 @@ formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double 
     }
   static_cast<formats::ContactRows&>(s) = sink;
   return s;
+}
+
+void Recorder::save_held(const std::string& checkpoint_path, std::int64_t step) const {
+  if (!m_writer || !m_events.active()) return;
+  const std::string path = held_path(checkpoint_path), tmp = path + ".tmp";
+  formats::RecordHeader h = m_header;
+  h.parameters.push_back({"held", "checkpoint_step", std::to_string(step), "1"});
+  {
+    formats::RecordWriter w(tmp, h);
+    for (const formats::Snapshot& s : m_events.held()) w.append_snapshot(s);
+    w.close();
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void Recorder::restore_events(const std::vector<double>& strain, const std::vector<double>& n_C,
+                              std::vector<formats::Snapshot>&& held) {
+  m_events.replay(strain, n_C);
+  m_events.restore_held(std::move(held));
 }
 
 void Recorder::finish() {

@@ -95,6 +95,14 @@ class Recorder {
   // The end of the run: periodic snapshots still held for the event windows are written.
   void finish();
   const EventWindows& event_windows() const { return m_events; }
+  // Event windows across checkpoints: the held snapshots go to <checkpoint>.held.h5 (a record
+  // with the run's header and checkpoint_step in /parameters/held), and a resume replays the
+  // record's shear samples up to the checkpoint and takes them back.
+  void set_header(const formats::RecordHeader& h) { m_header = h; }
+  void save_held(const std::string& checkpoint_path, std::int64_t step) const;
+  void restore_events(const std::vector<double>& strain, const std::vector<double>& n_C,
+                      std::vector<formats::Snapshot>&& held);
+  static std::string held_path(const std::string& checkpoint_path) { return checkpoint_path + ".held.h5"; }
   // Also hands every sample row to this function (the accuracy study collects them so).
   void set_on_sample(std::function<void(const Engine&, const double*)> f) { m_on_sample = std::move(f); }
 
@@ -108,6 +116,7 @@ class Recorder {
   std::unique_ptr<formats::RecordWriter> m_writer;
   std::int64_t m_sample_every, m_snapshot_every;
   EventWindows m_events;
+  formats::RecordHeader m_header;
   std::function<void(const Engine&, const double*)> m_on_sample;
 };
 

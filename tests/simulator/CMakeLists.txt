@@ -13,8 +13,9 @@ endforeach()
 # minutes together); the sanitizer run (README) leaves them out with -LE long. The engine,
 # recorder and resume paths they use stay covered there by test_dry_run's whole runs and the
 # LAMMPS parity runs.
-set(LONG_RUN_TESTS test_run test_extreme test_kernel test_auto_dt test_laws)
-foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt test_laws)
+set(LONG_RUN_TESTS test_run test_extreme test_kernel test_auto_dt test_laws test_event_windows)
+foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt test_laws
+          test_event_windows)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
   set(props TIMEOUT 900)
