@@ -54,7 +54,6 @@ struct DetectParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "detect";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("threshold", s.threshold, "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)");
@@ -66,6 +65,7 @@ struct DetectParams {
     f("pair_window_cap", s.pair_window_cap, "1", "longest window (samples) searched for the shortest pair");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct Event {

@@ -35,7 +35,6 @@ struct IncrementParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "increments";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("dt_q", s.dt_q, "1", "increment interval as a strain step");
@@ -44,6 +43,7 @@ struct IncrementParams {
     f("confidence", s.confidence, "1", "confidence of the interval of the CDF at 0");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct IncrementResult {

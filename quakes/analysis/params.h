@@ -55,4 +55,5 @@ std::vector<ParamEntry> param_entries(const Params& p) {
   return e;
 }
 
+
 }  // namespace quakes

@@ -46,7 +46,6 @@ struct RegimeParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "regime";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("quake_fraction", s.quake_fraction, "1",
@@ -59,6 +58,7 @@ struct RegimeParams {
       "net n_C change, in noise scales of dn_C, that types an energy release without an n_C-jump event");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct RegimeInput {

@@ -36,7 +36,6 @@ struct SpectrumParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "spectrum";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("segments", s.segments, "1", "Welch segments asked for");
@@ -45,6 +44,7 @@ struct SpectrumParams {
     f("detrend", s.detrend, "", "trend removed from each segment before the window: linear | constant | none");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct Psd {

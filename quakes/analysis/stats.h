@@ -55,7 +55,6 @@ struct StatsParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "stats";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("p_precision", s.p_precision, "1", "precision of the bootstrap p-value (0.25/eps^2 replicates); 0 skips it");
@@ -71,6 +70,7 @@ struct StatsParams {
     f("sweep", s.sweep, "1", "detection thresholds of the exponent sweep");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct Ccdf {

@@ -42,7 +42,6 @@ struct SteadyParams {
 
   void validate() const;  // throws InputError
   static constexpr const char* kSection = "steady";
-  // Every field, in the stored order: f(key, field, unit, description) (analysis/params.h).
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
     f("block", s.block, "1", "strain width of the reported windows (means and errors along the run)");
@@ -54,6 +53,7 @@ struct SteadyParams {
       "largest fraction of shear samples above inertia_limit for a quasi-static run");
   }
   std::vector<ParamEntry> entries() const { return param_entries(*this); }
+
 };
 
 struct WindowMean {

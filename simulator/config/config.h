@@ -57,8 +57,8 @@ struct Config {
   double sample_strain = 0;              // strain between shear-stage samples (integration.dt = auto)
   std::int64_t snapshot_every = 0;       // steps; 0 = no snapshots
   std::int64_t event_snapshot_every = 0; // steps between held snapshots of the shear stage; 0 = no event windows
-  double event_window_before = 0.012;    // strain of held snapshots written when the trigger fires
-  double event_window_after = 0.012;     // strain of snapshots written after it
+  double event_window_before = 0.006;    // strain of held snapshots written when the trigger fires (= trigger.dt_q)
+  double event_window_after = 0.004;     // strain of snapshots written after it
   std::int64_t checkpoint_every = 0;     // steps; 0 = only at stage ends
   std::string checkpoint = "";           // path; "" = <output>.ckpt.h5
   double progress_seconds = 10;          // s of wall time between progress lines; 0 = quiet

@@ -22,8 +22,8 @@ namespace sim {
 
 struct EventWindowParams {
   std::int64_t every = 0;  // steps between held snapshots; 0 = no event windows
-  double before = 0.012;   // strain kept before a trigger
-  double after = 0.012;    // strain written after it
+  double before = 0.006;   // strain kept before a trigger
+  double after = 0.004;    // strain written after it
 };
 
 class EventWindows {
