@@ -75,6 +75,7 @@ std::vector<std::int64_t> int64_column(const std::vector<CatalogEvent>& ev, std:
       case kEvSnapshotAfter: v.push_back(e.snapshot_after); break;
       case kEvSnapshotStepBefore: v.push_back(e.snapshot_step_before); break;
       case kEvSnapshotStepAfter: v.push_back(e.snapshot_step_after); break;
+      case kEvWindow: v.push_back(e.window); break;
       default: break;
     }
   }
@@ -108,6 +109,7 @@ std::int64_t* int64_field(CatalogEvent& e, std::size_t k) {
     case kEvSnapshotAfter: return &e.snapshot_after;
     case kEvSnapshotStepBefore: return &e.snapshot_step_before;
     case kEvSnapshotStepAfter: return &e.snapshot_step_after;
+    case kEvWindow: return &e.window;
     default: return nullptr;
   }
 }
@@ -238,6 +240,7 @@ Catalog read_catalog(const std::string& path) {
   h5::Group events = f.open_group(kGroupCatalogEvents);
   for (std::size_t k = 0; k < kCatalogColumnCount; ++k) {
     const CatalogColumnSpec& spec = kCatalogColumns[k];
+    if (k >= kCatalogFirstOptional && !events.exists(spec.name)) continue;  // an older catalog: the defaults
     h5::Dataset d = events.open_dataset(spec.name);
     d.check_type(spec.type);
     const std::vector<hsize_t> dims = d.dims();

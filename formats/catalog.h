@@ -30,6 +30,7 @@ struct CatalogEvent {
   std::int32_t type = 0;  // 1 = Type-I, 2 = Type-II
   std::int64_t snapshot_before = -1, snapshot_after = -1;
   std::int64_t snapshot_step_before = -1, snapshot_step_after = -1;
+  std::int64_t window = -1;  // event window holding both snapshots, -1 if none
 };
 
 struct Catalog {

@@ -478,8 +478,13 @@ enum CatalogColumn : std::size_t {
   kEvSnapshotAfter,
   kEvSnapshotStepBefore,
   kEvSnapshotStepAfter,
+  kEvWindow,
   kCatalogColumnCount
 };
+
+// Columns from kCatalogFirstOptional on were added after catalogs were first written: a reader
+// accepts a catalog without them (window: -1).
+inline constexpr std::size_t kCatalogFirstOptional = kEvWindow;
 
 inline constexpr std::array<CatalogColumnSpec, kCatalogColumnCount> kCatalogColumns = {{
     {"index_minus", DType::kInt64, "1", "shear-stage sample index of t- (the last sample before the jump)"},
@@ -502,6 +507,7 @@ inline constexpr std::array<CatalogColumnSpec, kCatalogColumnCount> kCatalogColu
     {"snapshot_after", DType::kInt64, "1", "index of the first snapshot with step >= step_plus (-1 if none)"},
     {"snapshot_step_before", DType::kInt64, "1", "global step of snapshot_before (-1 if none)"},
     {"snapshot_step_after", DType::kInt64, "1", "global step of snapshot_after (-1 if none)"},
+    {"window", DType::kInt64, "1", "event window of the record (its id, from 0) that holds both snapshots; -1 if none (no windows, or outside them)"},
 }};
 
 }  // namespace formats

@@ -105,8 +105,7 @@ double max_displacement(const EventFrames& f) {
 }
 
 // An exported event's row of export.json.
-Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames& f, const std::string& stem,
-               const std::vector<std::int64_t>& windows) {
+Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames& f, const std::string& stem) {
   Json j;
   j["index"] = k;
   j["type"] = static_cast<int>(e.type);
@@ -121,8 +120,8 @@ Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames
   j["energy_drop_J"] = e.energy_drop_J;
   j["snapshot_before"] = e.snapshot_before;
   j["snapshot_after"] = e.snapshot_after;
-  if (const std::int64_t w = event_window(e.snapshot_before, e.snapshot_after, windows); w >= 0)
-    j["window"] = w;
+  if (e.window >= 0)
+    j["window"] = e.window;
   else
     j["window"] = nullptr;
   j["snapshot_step_before"] = f.before.step;
@@ -143,7 +142,7 @@ Json event_json(const formats::CatalogEvent& e, std::size_t k, const EventFrames
 
 // Stages the three files of each chosen event in dir and returns their rows of export.json.
 Json stage_events(const std::string& input, const formats::Catalog& c, const std::vector<std::size_t>& chosen,
-                  const std::vector<std::int64_t>& windows, const fs::path& dir, OutputSet& out) {
+                  const fs::path& dir, OutputSet& out) {
   const formats::RecordReader reader(input);
   std::map<std::int64_t, formats::Snapshot> cache;  // the snapshots of the last event: its
                                                     // after is often the next one's before
@@ -169,7 +168,7 @@ Json stage_events(const std::string& input, const formats::Catalog& c, const std
     out.stage_text((dir / (stem + ".xyz")).string(), event_extxyz(f));
     out.stage_text((dir / (stem + ".dump")).string(), event_dump(f));
     out.stage_text((dir / (stem + ".contacts.dump")).string(), event_dump_local(f));
-    rows.push_back(event_json(e, k, f, stem, windows));
+    rows.push_back(event_json(e, k, f, stem));
   }
   return rows;
 }
@@ -208,7 +207,7 @@ void cmd_export(const Options& o) {
   j["selection"] = o.all_events ? std::string("all") : "event " + std::to_string(o.event);
   {
     OutputSet out;
-    j["events"] = stage_events(input, c, s.chosen, a.run.snapshot_windows, dir.path(), out);
+    j["events"] = stage_events(input, c, s.chosen, dir.path(), out);
     Json skipped = Json::array();
     for (const auto& [k, why] : s.skipped) skipped.push_back(Json{{"index", k}, {"reason", why}});
     j["skipped"] = std::move(skipped);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "formats/schema.h"
+#include "quakes/io/event_export.h"
 #include "quakes/io/output.h"
 
 namespace quakes {
@@ -49,6 +50,7 @@ formats::Catalog build_catalog(const Run& run, const InputIdentity& input, const
       ce.snapshot_after = static_cast<std::int64_t>(after - snaps.begin());
       ce.snapshot_step_after = *after;
     }
+    ce.window = event_window(ce.snapshot_before, ce.snapshot_after, run.snapshot_windows);
     c.events.push_back(ce);
   }
   return c;
@@ -56,7 +58,7 @@ formats::Catalog build_catalog(const Run& run, const InputIdentity& input, const
 
 std::string catalog_csv(const formats::Catalog& c) {
   using namespace formats;
-  static_assert(kCatalogColumnCount == 20, "catalog_csv writes the 20 columns of kCatalogColumns in order");
+  static_assert(kCatalogColumnCount == 21, "catalog_csv writes the 21 columns of kCatalogColumns in order");
   std::string out = std::string("# ") + kCatalogSchemaName + " version " + std::to_string(kCatalogSchemaVersion) +
                     " (CSV twin of the HDF5 catalog)\n";
   out += "# creator = " + c.creator + "\n";
@@ -77,7 +79,7 @@ std::string catalog_csv(const formats::Catalog& c) {
         csv_number(e.strain_plus), csv_number(e.duration), csv_number(e.duration_strain), csv_number(e.dn_C),
         csv_number(e.drho_EE), csv_number(e.energy_drop), csv_number(e.energy_drop_J), csv_number(e.peak_sigma),
         std::to_string(e.type), std::to_string(e.snapshot_before), std::to_string(e.snapshot_after),
-        std::to_string(e.snapshot_step_before), std::to_string(e.snapshot_step_after)};
+        std::to_string(e.snapshot_step_before), std::to_string(e.snapshot_step_after), std::to_string(e.window)};
     for (std::size_t k = 0; k < kCatalogColumnCount; ++k) out += (k ? "," : "") + cells[k];
     out += "\n";
   }

@@ -79,9 +79,10 @@ TEST(Cli, DetectFindsThePlantedEventsWithSnapshots) {
     for (int i = 0; i < k; ++i) pos = line.rfind(',', pos - 1);
     return line.substr(pos + 1);
   };
-  EXPECT_EQ(std::stoll(last_commas(4)), im / 50);                // snapshot_before
-  EXPECT_EQ(std::stoll(last_commas(3)), (ip + 49) / 50);         // snapshot_after
-  EXPECT_EQ(std::stoll(last_commas(2)), 500 + 100 * 50 * (im / 50));  // its step
+  EXPECT_EQ(std::stoll(last_commas(5)), im / 50);                // snapshot_before
+  EXPECT_EQ(std::stoll(last_commas(4)), (ip + 49) / 50);         // snapshot_after
+  EXPECT_EQ(std::stoll(last_commas(3)), 500 + 100 * 50 * (im / 50));  // its step
+  EXPECT_EQ(last_commas(1), "-1");                                // no event windows: no window
 }
 
 TEST(Cli, SummaryJsonAndRegimeLabels) {

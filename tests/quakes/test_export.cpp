@@ -299,7 +299,7 @@ TEST(ExportCli, AllEventsWithSnapshotsGiveThreeFilesEachAndAManifest) {
     const std::string tail = "," + std::to_string(static_cast<long long>(e["snapshot_before"].num)) + "," +
                              std::to_string(static_cast<long long>(e["snapshot_after"].num)) + "," +
                              std::to_string(static_cast<long long>(e["snapshot_step_before"].num)) + "," +
-                             std::to_string(static_cast<long long>(e["snapshot_step_after"].num));
+                             std::to_string(static_cast<long long>(e["snapshot_step_after"].num)) + ",-1";
     EXPECT_EQ(rows[k].substr(rows[k].size() - tail.size()), tail) << rows[k];
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / (quakes::event_file_stem(k) + ".contacts.dump")));
   }
