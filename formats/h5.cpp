@@ -27,7 +27,8 @@ const bool g_no_hdf5_atexit = [] {
 }  // namespace
 
 void quiet_errors() {
-  static const bool done = [] {
+  // thread_local: a thread-safe HDF5 build (Debian's) keeps this setting per thread.
+  static thread_local const bool done = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();

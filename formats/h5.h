@@ -24,7 +24,8 @@
 
 namespace formats::h5 {
 
-// Idempotent: silences HDF5's stderr error printing for the whole process.
+// Idempotent: silences HDF5's stderr error printing for the calling thread (for the whole
+// process where HDF5 is built without thread safety).
 void quiet_errors();
 
 // The innermost message of HDF5's current error stack ("" if empty).

@@ -149,6 +149,7 @@ class RecordWriter {
   // Flushes and closes, throwing FormatError on failure (added: the destructor does the
   // same but can only report a failure on stderr). Further calls other than close() throw.
   void close();
+  const std::string& path() const;
 
  private:
   struct Impl;

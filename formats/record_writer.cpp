@@ -191,6 +191,8 @@ RecordWriter::~RecordWriter() {
 
 void RecordWriter::close() { m_impl->close(); }
 
+const std::string& RecordWriter::path() const { return m_impl->path; }
+
 void RecordWriter::append_sample(std::int64_t step, double time, const double* values, std::int32_t stage) {
   Impl& w = *m_impl;
   w.check_usable("append_sample");

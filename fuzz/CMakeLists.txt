@@ -5,6 +5,7 @@
 set(FUZZ_LINK -fsanitize=fuzzer,address,undefined)
 
 add_executable(fuzz_ini fuzz_ini.cpp ${CMAKE_SOURCE_DIR}/simulator/config/config.cpp
+  ${CMAKE_SOURCE_DIR}/simulator/config/option_table.cpp
   ${CMAKE_SOURCE_DIR}/simulator/config/ini.cpp)
 target_include_directories(fuzz_ini PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(fuzz_ini PRIVATE Boost::program_options Eigen3::Eigen)

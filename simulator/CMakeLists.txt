@@ -14,6 +14,7 @@ add_library(simcore STATIC
   neighbour/verlet_list.cpp
   ${START_FILE_SOURCES}
   config/config.cpp
+  config/option_table.cpp
   config/ini.cpp
   record/recorder.cpp
   record/quake_trigger.cpp

@@ -78,7 +78,8 @@ std::map<std::string, std::string> resolved_values(const std::string& ini) {
 const std::vector<std::string>& resume_safe_keys() {
   static const std::vector<std::string> keys = {
       "protocol.strain_target", "output.sample_every",     "output.snapshot_every", "output.checkpoint_every",
-      "output.progress_seconds", "limits.monitor_every",   "run.threads",           "run.spin_us"};
+      "output.progress_seconds", "output.async_writer",    "limits.monitor_every",  "run.threads",
+      "run.spin_us"};
   return keys;
 }
 

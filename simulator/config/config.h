@@ -62,6 +62,7 @@ struct Config {
   std::int64_t checkpoint_every = 0;     // steps; 0 = only at stage ends
   std::string checkpoint = "";           // path; "" = <output>.ckpt.h5
   double progress_seconds = 10;          // s of wall time between progress lines; 0 = quiet
+  bool async_writer = true;              // record written by a thread of its own (same file either way)
   // [trigger] the online quake trigger of the event windows (record/quake_trigger.h)
   double trigger_dt_q = 0.006;           // strain of the n_C increments
   double trigger_threshold = 5;          // noise scales (1.4826 running MAD)

@@ -16,36 +16,6 @@ bool EventWindows::fire(double strain, double n_C) {
   return true;
 }
 
-void EventWindows::on_sample(double strain, double n_C, formats::RecordWriter& out) {
-  if (!fire(strain, n_C)) return;
-  for (Held& h : m_ring) {
-    h.s.window = m_current;
-    out.append_snapshot(h.s);
-  }
-  m_ring.clear();
-}
-
-void EventWindows::on_snapshot(formats::Snapshot&& s, bool periodic, formats::RecordWriter& out) {
-  if (m_current >= 0 && s.strain <= m_open_until) {
-    s.window = m_current;
-    out.append_snapshot(s);
-    return;
-  }
-  m_current = -1;
-  m_ring.push_back({std::move(s), periodic});
-  const double oldest = m_ring.back().s.strain - m_w.before;
-  while (!m_ring.empty() && m_ring.front().s.strain < oldest) {
-    if (m_ring.front().periodic) out.append_snapshot(m_ring.front().s);  // window -1
-    m_ring.pop_front();
-  }
-}
-
-void EventWindows::finish(formats::RecordWriter& out) {
-  for (const Held& h : m_ring)
-    if (h.periodic) out.append_snapshot(h.s);
-  m_ring.clear();
-}
-
 std::vector<formats::Snapshot> EventWindows::held() const {
   std::vector<formats::Snapshot> v;
   for (const Held& h : m_ring) {

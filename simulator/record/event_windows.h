@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "formats/record.h"
@@ -32,12 +33,40 @@ class EventWindows {
 
   bool active() const { return m_w.every > 0; }
   bool wants_snapshot(std::int64_t step) const { return m_w.every > 0 && step % m_w.every == 0; }
+  // Out is formats::RecordWriter or formats::AsyncRecordWriter (append_snapshot).
   // A shear-stage sample: the trigger's test, and a window opened or extended when it fires.
-  void on_sample(double strain, double n_C, formats::RecordWriter& out);
+  template <class Out>
+  void on_sample(double strain, double n_C, Out& out) {
+    if (!fire(strain, n_C)) return;
+    for (Held& h : m_ring) {
+      h.s.window = m_current;
+      out.append_snapshot(std::move(h.s));
+    }
+    m_ring.clear();
+  }
   // A snapshot of the shear stage (dense, periodic or both): written into an open window, or held.
-  void on_snapshot(formats::Snapshot&& s, bool periodic, formats::RecordWriter& out);
+  template <class Out>
+  void on_snapshot(formats::Snapshot&& s, bool periodic, Out& out) {
+    if (m_current >= 0 && s.strain <= m_open_until) {
+      s.window = m_current;
+      out.append_snapshot(std::move(s));
+      return;
+    }
+    m_current = -1;
+    m_ring.push_back({std::move(s), periodic});
+    const double oldest = m_ring.back().s.strain - m_w.before;
+    while (!m_ring.empty() && m_ring.front().s.strain < oldest) {
+      if (m_ring.front().periodic) out.append_snapshot(std::move(m_ring.front().s));  // window -1
+      m_ring.pop_front();
+    }
+  }
   // The end of the run: periodic snapshots still held are written.
-  void finish(formats::RecordWriter& out);
+  template <class Out>
+  void finish(Out& out) {
+    for (Held& h : m_ring)
+      if (h.periodic) out.append_snapshot(std::move(h.s));
+    m_ring.clear();
+  }
 
   // For a checkpoint: copies of the held snapshots, window -1 for periodic ones, -2 for the others.
   std::vector<formats::Snapshot> held() const;

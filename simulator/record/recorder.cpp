@@ -54,11 +54,13 @@ AuditBalance balance(const Audit& a, const Energies& en) {
 
 Recorder::Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer)
     : m_config(c),
-      m_writer(std::move(writer)),
       m_sample_every(c.sample_every),
       m_snapshot_every(c.snapshot_every),
       m_events({c.event_snapshot_every, c.event_window_before, c.event_window_after},
-               {c.trigger_dt_q, c.trigger_threshold, c.trigger_merge_gap, c.trigger_history, c.trigger_warmup}) {}
+               {c.trigger_dt_q, c.trigger_threshold, c.trigger_merge_gap, c.trigger_history, c.trigger_warmup}) {
+  using W = formats::AsyncRecordWriter;
+  if (writer) m_writer = std::make_unique<W>(std::move(writer), c.async_writer ? W::Mode::kThreaded : W::Mode::kSynchronous);
+}
 
 Energies Recorder::energies(const Engine& e) {
   Energies en;
@@ -169,7 +171,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
     if (stage == formats::kStageShear && m_events.active())
       m_events.on_snapshot(std::move(s), wants_periodic_snapshot(step), *m_writer);
     else
-      m_writer->append_snapshot(s);
+      m_writer->append_snapshot(std::move(s));  // the writer's thread, if any, writes it
   }
 }
 

@@ -11,7 +11,8 @@
 //   closed   (W - d(E_N + K) - D_d - A_T) / scale         (time-integration error alone)
 // and their difference A_T - dE_T - D_f (tangential_other): what the tangential springs gain
 // or lose through their delta-dependent stiffness K_T sqrt(R delta) and the projection of xi,
-// which is neither work nor sliding. It calls formats/, never HDF5.
+// which is neither work nor sliding. It calls formats/, never HDF5. Before a checkpoint (HDF5
+// on the calling thread) the caller flushes: the record's worker is then idle.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include <memory>
 #include <string>
 
+#include "formats/async_record_writer.h"
 #include "formats/checkpoint.h"
 #include "formats/record.h"
 #include "simulator/config/config.h"
@@ -69,6 +71,8 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
 
 class Recorder {
  public:
+  // writer (may be null: nothing written) goes behind an AsyncRecordWriter, threaded or
+  // synchronous as c.async_writer says.
   Recorder(const Config& c, std::unique_ptr<formats::RecordWriter> writer);
 
   // Whether the step after which stage `stage` is at `step` needs statistics, a sample row, or
@@ -113,7 +117,7 @@ class Recorder {
 
  private:
   Config m_config;
-  std::unique_ptr<formats::RecordWriter> m_writer;
+  std::unique_ptr<formats::AsyncRecordWriter> m_writer;
   std::int64_t m_sample_every, m_snapshot_every;
   EventWindows m_events;
   formats::RecordHeader m_header;

@@ -8,14 +8,15 @@ foreach(t test_lammps_data test_extxyz)
 endforeach()
 
 # Contact laws, engine, whole runs of the tiny scene, the observables against hand computation,
-# and the production force kernel against the reference kernel and across thread counts.
+# the production force kernel against the reference kernel and across thread counts, and the
+# record written with and without its own thread (test_async_record).
 # Label "long": many whole runs each, a minute or more apiece under ASan + UBSan (about 25
 # minutes together); the sanitizer run (README) leaves them out with -LE long. The engine,
 # recorder and resume paths they use stay covered there by test_dry_run's whole runs and the
 # LAMMPS parity runs.
 set(LONG_RUN_TESTS test_run test_extreme test_kernel test_auto_dt test_laws test_event_windows)
 foreach(t test_contact test_engine test_run test_lammps_parity test_extreme test_observables test_kernel test_pool test_auto_dt test_laws
-          test_event_windows)
+          test_event_windows test_async_record)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE simcore GTest::gtest_main)
   set(props TIMEOUT 900)

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "formats/checkpoint.h"
 #include "formats/record.h"
@@ -33,5 +36,47 @@ inline void expect_same_series(const std::string& path_a, const std::string& pat
     const auto sa = ra.observable(spec.name), sb = rb.observable(spec.name);
     EXPECT_EQ(sa.step, sb.step) << spec.name;
     EXPECT_EQ(sa.value, sb.value) << spec.name;
+  }
+}
+
+// Two records of the same run written with other output settings: the same header (but for
+// the parameters and config_text lines of the keys in `differ`, "section.key"), the same
+// sample rows and the same snapshots, bit for bit.
+inline void expect_same_record(const std::string& path_a, const std::string& path_b,
+                               const std::vector<std::string>& differ) {
+  expect_same_series(path_a, path_b);
+  formats::RecordReader ra(path_a), rb(path_b);
+  const formats::RecordHeader &ha = ra.header(), &hb = rb.header();
+  EXPECT_EQ(ha.id, hb.id);
+  EXPECT_EQ(ha.type, hb.type);
+  EXPECT_EQ(ha.radius, hb.radius);
+  EXPECT_EQ(ha.n_mobile, hb.n_mobile);
+  EXPECT_EQ(ha.box_x, hb.box_x);
+  EXPECT_EQ(ha.box_y, hb.box_y);
+  auto kept = [&](const formats::RecordHeader& h) {
+    std::vector<std::string> out;
+    for (const auto& p : h.parameters)
+      if (std::find(differ.begin(), differ.end(), p.section + "." + p.key) == differ.end())
+        out.push_back(p.section + "." + p.key + " = " + p.value + " [" + p.unit + "]");
+    std::istringstream in(h.config_text);
+    std::string section;
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line.front() == '[') section = line.substr(1, line.find(']') - 1);
+      const std::string key = section + "." + line.substr(0, line.find(" = "));
+      if (std::find(differ.begin(), differ.end(), key) == differ.end()) out.push_back("config: " + line);
+    }
+    return out;
+  };
+  EXPECT_EQ(kept(ha), kept(hb));
+  EXPECT_EQ(ra.sample_stage(), rb.sample_stage());
+  ASSERT_EQ(ra.snapshot_steps(), rb.snapshot_steps());
+  for (std::size_t k = 0; k < ra.n_snapshots(); ++k) {
+    const formats::Snapshot x = ra.snapshot(k), y = rb.snapshot(k);
+    EXPECT_EQ(x.time, y.time) << "snapshot " << k;
+    EXPECT_EQ(x.strain, y.strain) << "snapshot " << k;
+    EXPECT_TRUE(x.position == y.position && x.velocity == y.velocity && x.spin == y.spin) << "snapshot " << k;
+    formats::for_each_contact_field(x, y, [&](formats::RecordDataset, const char* name, const auto& u, const auto& v) {
+      EXPECT_TRUE(u == v) << name << " of snapshot " << k;
+    });
   }
 }
