@@ -17,6 +17,7 @@
 #include "simulator/engine/engine.h"
 #include "simulator/record/recorder.h"
 #include "tests/simulator/run_helpers.h"
+#include "tests/simulator/same_state.h"
 
 namespace kerneltest {
 
@@ -81,13 +82,6 @@ inline std::vector<double> tally_fields(const StepTally& t) {
           t.max_overlap_ratio, double(t.worst_i),  double(t.worst_j), double(t.n_clamped),
           double(t.n_contacts), double(t.n_wall_contacts), double(t.n_sliding), t.sum_e_n,
           t.sum_e_t,          t.sum_mu};
-}
-
-// Every contact field of two row sets equal, bit for bit (each named in a failure with what).
-inline void expect_same_rows(const formats::ContactRows& a, const formats::ContactRows& b, const std::string& what) {
-  formats::for_each_contact_field(a, b, [&](formats::RecordDataset, const char* name, const auto& x, const auto& y) {
-    EXPECT_EQ(x, y) << what << ": " << name;
-  });
 }
 
 }  // namespace kerneltest

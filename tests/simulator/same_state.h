@@ -39,6 +39,13 @@ inline void expect_same_series(const std::string& path_a, const std::string& pat
   }
 }
 
+// Every contact field of two row sets equal, bit for bit (each named in a failure with what).
+inline void expect_same_rows(const formats::ContactRows& a, const formats::ContactRows& b, const std::string& what) {
+  formats::for_each_contact_field(a, b, [&](formats::RecordDataset, const char* name, const auto& x, const auto& y) {
+    EXPECT_EQ(x, y) << what << ": " << name;
+  });
+}
+
 // Two records of the same run written with other output settings: the same header (but for
 // the parameters and config_text lines of the keys in `differ`, "section.key"), the same
 // sample rows and the same snapshots, bit for bit.
@@ -74,9 +81,8 @@ inline void expect_same_record(const std::string& path_a, const std::string& pat
     const formats::Snapshot x = ra.snapshot(k), y = rb.snapshot(k);
     EXPECT_EQ(x.time, y.time) << "snapshot " << k;
     EXPECT_EQ(x.strain, y.strain) << "snapshot " << k;
+    EXPECT_EQ(x.window, y.window) << "snapshot " << k;
     EXPECT_TRUE(x.position == y.position && x.velocity == y.velocity && x.spin == y.spin) << "snapshot " << k;
-    formats::for_each_contact_field(x, y, [&](formats::RecordDataset, const char* name, const auto& u, const auto& v) {
-      EXPECT_TRUE(u == v) << name << " of snapshot " << k;
-    });
+    expect_same_rows(x, y, "snapshot " + std::to_string(k));
   }
 }

@@ -219,13 +219,5 @@ TEST(EventWindows, TinySceneKilledAndResumedWritesTheSameRecord) {
   ASSERT_EQ(formats::read_checkpoint(ck).step, cut_b);
   run_simulation(testrun::command_line({"shearsim", "--resume", ck}));
   expect_same_state(formats::read_checkpoint(scratch("straight.ckpt.h5").string()), formats::read_checkpoint(ck));
-  expect_same_series(scratch("straight.h5").string(), scratch("cut.h5").string());
-  const formats::RecordReader rb(scratch("cut.h5").string());
-  ASSERT_EQ(steps, rb.snapshot_steps());
-  EXPECT_EQ(windows, rb.snapshot_windows());
-  for (std::size_t k = 0; k < steps.size(); k += 7) {
-    const formats::Snapshot x = ra.snapshot(k), y = rb.snapshot(k);
-    EXPECT_EQ(x.position, y.position) << "snapshot " << k;
-    EXPECT_EQ(x.f_t, y.f_t) << "snapshot " << k;
-  }
+  expect_same_record(scratch("straight.h5").string(), scratch("cut.h5").string(), {"output.file", "output.checkpoint"});
 }

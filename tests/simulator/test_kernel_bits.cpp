@@ -20,34 +20,6 @@
 using namespace sim;
 using namespace kerneltest;
 
-namespace {
-
-// Run "t<nt>" in dir has the final state, samples and snapshots of the one-thread run.
-void expect_same_run(const fs::path& dir, int nt, const formats::CheckpointData& ck1, const formats::RecordReader& r1) {
-  SCOPED_TRACE("run.threads=" + std::to_string(nt));
-  const std::string name = "t" + std::to_string(nt);
-  expect_same_state(ck1, formats::read_checkpoint((dir / (name + ".ckpt.h5")).string()));
-  formats::RecordReader r((dir / (name + ".h5")).string());
-  ASSERT_EQ(r1.n_samples(), r.n_samples());
-  EXPECT_EQ(r1.sample_stage(), r.sample_stage());
-  for (const auto& spec : formats::kObservables) {  // n_C, rho_EE, the energy columns and all others
-    const auto a = r1.observable(spec.name), b = r.observable(spec.name);
-    EXPECT_EQ(a.step, b.step) << spec.name;
-    EXPECT_EQ(a.value, b.value) << spec.name;
-  }
-  ASSERT_EQ(r1.n_snapshots(), r.n_snapshots());
-  EXPECT_EQ(r1.snapshot_steps(), r.snapshot_steps());
-  for (std::size_t k = 0; k < r1.n_snapshots(); ++k) {
-    const formats::Snapshot x = r1.snapshot(k), y = r.snapshot(k);
-    EXPECT_EQ(x.position, y.position) << "snapshot " << k;
-    EXPECT_EQ(x.velocity, y.velocity) << "snapshot " << k;
-    EXPECT_EQ(x.spin, y.spin) << "snapshot " << k;
-    expect_same_rows(x, y, "snapshot " + std::to_string(k));
-  }
-}
-
-}  // namespace
-
 // Whole runs of the tiny scene with 1, 2 and 3 threads (adaptive: the engine may run steps on
 // one thread) give the same bits: final checkpoint, every sample row and every snapshot. Then
 // engines on the sheared state with adaptive_threads = false (every step on all threads; no
@@ -66,7 +38,13 @@ TEST(FastKernel, RecordsAreBitIdenticalForOneTwoAndThreeThreads) {
   formats::RecordReader r1((dir / "t1.h5").string());
   ASSERT_GT(r1.n_samples(), 10u);
   ASSERT_GT(r1.n_snapshots(), 1u);
-  for (int nt : {2, 3}) expect_same_run(dir, nt, ck1, r1);
+  for (int nt : {2, 3}) {
+    SCOPED_TRACE("run.threads=" + std::to_string(nt));
+    const std::string name = "t" + std::to_string(nt);
+    expect_same_state(ck1, formats::read_checkpoint((dir / (name + ".ckpt.h5")).string()));
+    expect_same_record((dir / "t1.h5").string(), (dir / (name + ".h5")).string(),
+                       {"run.threads", "output.file", "output.checkpoint"});
+  }
   {  // the snapshots hold contacts (the sinks ran)
     const formats::Snapshot last = r1.snapshot(r1.n_snapshots() - 1);
     EXPECT_GT(last.ci.size(), 100u);
