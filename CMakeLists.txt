@@ -15,6 +15,10 @@ endif()
 # the branch-free force kernel; neither changes a computed value.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno -fno-trapping-math)
+# -Wno-psabi: the sphere pass keeps its sums in 32-byte vectors (simulator/kernel/lanes.h) in
+# always-inlined helpers; GCC's note that such vectors would pass differently between functions
+# of a portable build does not apply to code that no call boundary separates.
+add_compile_options(-Wno-psabi)
 # Instruction set: portable x86-64 by default; SHEARSIM_ARCH=native (this CPU), x86-64-v3
 # (AVX2) or x86-64-v4 (AVX-512) lets GCC use wider vectors (no fused operations either way).
 set(SHEARSIM_ARCH "" CACHE STRING "-march value for the build (empty: the compiler's default)")

@@ -164,7 +164,7 @@ class EngineImpl final : public Engine {
     double* s_out = kTally ? s_sum->data() : nullptr;
     pool.run_per_thread([&](std::size_t th) {
       for (std::size_t b : plan.blocks[th])
-        gather<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
+        gather_isa<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
                               m_blocks[b]);
     }, kSlotSpheres);
     BlockSums sum;

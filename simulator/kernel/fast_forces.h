@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "simulator/kernel/forces.h"
+#include "simulator/kernel/lanes.h"
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/core/state.h"
 
@@ -195,7 +196,11 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     bool capped = false;
     if constexpr (Law::has_history) {
       double vtx, vty, vtz;
-      slip_velocity(nx, ny, nz, ri, rj, w + a, w + b, vrx, vry, vrz, vtx, vty, vtz);
+      // the spins read into locals, by index as x and v are: passed as pointers w + a, w + b
+      // they keep GCC from vectorising the loop (measured: the frictional laws' pair pass
+      // ran scalar before)
+      const double wa[3] = {w[a], w[a + 1], w[a + 2]}, wb[3] = {w[b], w[b + 1], w[b + 2]};
+      slip_velocity(nx, ny, nz, ri, rj, wa, wb, vrx, vry, vrz, vtx, vty, vtz);
       double xix = xi[3 * k], xiy = xi[3 * k + 1], xiz = xi[3 * k + 2];
       law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, std::abs(f_n), vtx, vty, vtz, dt_history, xix, xiy, xiz, ftx, fty,
                                   ftz, mu, capped, e_fric);
@@ -273,21 +278,23 @@ void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& 
 }
 
 // Pair record r's force, damping force, torque and tangential force on one of its spheres (of
-// radius ra): added for sphere i (kOnI), subtracted for sphere j, the torque added for both.
+// radius ra), in lanes (lanes.h): added for sphere i (kOnI), subtracted for sphere j, the
+// torque added for both. The record's two halves are (nx ny nz F_N) and (F_d ftx fty ftz).
 template <bool kOnI, bool kHistory>
-__attribute__((always_inline)) inline void add_pair_forces(const double* r, double ra, Vec3& f, Vec3& fd, Vec3& t,
-                                                           Vec3& ftv) {
-  const Vec3 n(r[PairTable::kNx], r[PairTable::kNy], r[PairTable::kNz]);
-  const Vec3 ft(r[PairTable::kFtx], r[PairTable::kFty], r[PairTable::kFtz]);
+__attribute__((always_inline)) inline void add_pair_forces(const double* r, double ra, Lane4& f, Lane4& fd, Lane4& t,
+                                                           Lane4& ftv) {
+  const Lane4 lo = load_lanes(r), hi = load_lanes(r + 4);
+  const Lane4 n = pick3<0, 1, 2>(lo), ft = pick3<1, 2, 3>(hi);
+  const Lane4 f_n = broadcast<PairTable::kFn>(lo), f_d = broadcast<PairTable::kFd - 4>(hi);
   if constexpr (kOnI) {
-    f += r[PairTable::kFn] * n + ft;
-    fd += r[PairTable::kFd] * n;
+    f += f_n * n + ft;
+    fd += f_d * n;
   } else {
-    f -= r[PairTable::kFn] * n + ft;
-    fd -= r[PairTable::kFd] * n;
+    f -= f_n * n + ft;
+    fd -= f_d * n;
   }
   if constexpr (kHistory) {
-    t += ra * (-n.cross(ft));
+    t += ra * (-cross_lanes(n, ft));
     if constexpr (kOnI)
       ftv += ft;
     else
@@ -326,7 +333,7 @@ __attribute__((always_inline)) inline void kick_and_powers(Particles& p, std::si
 // they are the wall loads), with kKick the second half-kick and the audit powers, and the
 // block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij).
 template <bool kKick, bool kTally, class Law>
-void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
+__attribute__((always_inline)) inline void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
             std::size_t a1, double* s_sum, BlockSums& out) {
   BlockSums s{};
   const double* rec = pt.records();
@@ -340,7 +347,7 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
   for (std::size_t a = a0; a < a1; ++a) {
     const double ra = p.radius[a];
     // pairs (i, a), i < a: the forces on a are the opposites of those on i
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero(), fdv = Vec3::Zero(), ftv = Vec3::Zero();
+    Lane4 f = {}, t = {}, fdv = {}, ftv = {};
     double ssum = 0;
     for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
       const std::uint32_t k = pt.j_pairs[u];
@@ -349,7 +356,7 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
     }
     if (a < n_mob) {
       // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
-      Vec3 fo = Vec3::Zero(), to = Vec3::Zero(), fdo = Vec3::Zero(), fto = Vec3::Zero();
+      Lane4 fo = {}, to = {}, fdo = {}, fto = {};
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
         add_pair_forces<true, Law::has_history>(rec + PairTable::kFields * k, ra, fo, fdo, to, fto);
         s.tally.e_friction += ef[k];
@@ -370,20 +377,51 @@ void gather(const Law& law, Particles& p, const VerletList& list, const PairTabl
       fdv += fdo;
       ftv += fto;
     }
-    const double size2 = f.squaredNorm() + t.squaredNorm();
+    const Vec3 f3 = to_vec3(f), t3 = to_vec3(t), fd3 = to_vec3(fdv), ft3 = to_vec3(ftv);
+    const double size2 = f3.squaredNorm() + t3.squaredNorm();
     const bool ok = std::isfinite(size2);
     if (!ok && s.finite) {
       s.finite = false;
       s.first_bad = static_cast<std::uint32_t>(a);
     }
-    p.f[a] = f;
-    p.t[a] = t;
-    p.f_damp[a] = fdv;
-    p.f_tang[a] = ftv;
+    p.f[a] = f3;
+    p.t[a] = t3;
+    p.f_damp[a] = fd3;
+    p.f_tang[a] = ft3;
     if constexpr (kTally) s_sum[a] = ssum;
-    if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f, t, fdv, ftv, s);
+    if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f3, t3, fd3, ft3, s);
   }
   out = s;
+}
+
+// The sphere pass's instruction sets, as the pair pass's: its lanes are one AVX register.
+#ifdef SHEARSIM_KERNEL_V4
+template <bool kKick, bool kTally, class Law>
+__attribute__((target("arch=x86-64-v4"))) void gather_v4(const Law& law, Particles& p, const VerletList& list,
+                                                         const PairTable& pt, double dt, std::size_t a0,
+                                                         std::size_t a1, double* s_sum, BlockSums& out) {
+  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+}
+#endif
+#ifdef SHEARSIM_KERNEL_V3
+template <bool kKick, bool kTally, class Law>
+__attribute__((target("arch=x86-64-v3"))) void gather_v3(const Law& law, Particles& p, const VerletList& list,
+                                                         const PairTable& pt, double dt, std::size_t a0,
+                                                         std::size_t a1, double* s_sum, BlockSums& out) {
+  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+}
+#endif
+
+template <bool kKick, bool kTally, class Law>
+void gather_isa(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
+                std::size_t a1, double* s_sum, BlockSums& out) {
+#ifdef SHEARSIM_KERNEL_V4
+  if (kernel_isa() == KernelIsa::v4) return gather_v4<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+#endif
+#ifdef SHEARSIM_KERNEL_V3
+  if (kernel_isa() == KernelIsa::v3) return gather_v3<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+#endif
+  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
 }
 
 // Block sums combined in block order.
