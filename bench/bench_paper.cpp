@@ -2,7 +2,7 @@
 // against LAMMPS on the same state, in one run.
 //
 // Prepares the paper scene at phi = 0.671 once (generate, compress, relax; cached as the
-// checkpoint --state, by default bench_paper_state.ckpt.h5 in the working directory), then
+// checkpoint --state, by default bench_paper_sheared.ckpt.h5 in the working directory), then
 // from that same state:
 //   1. shears for a fixed number of steps with each contact law and thread count (production
 //      kernel), and CH on 1 thread with the reference kernel, and prints microseconds per
@@ -52,7 +52,7 @@ constexpr const char* kUsage =
     "  --steps N            timed steps per case, run in R blocks (default 20000)\n"
     "  --repeats R          blocks per case; the fastest block counts (default 5)\n"
     "  --state PATH         the prepared state; made and cached there if missing\n"
-    "                       (default bench_paper_state.ckpt.h5, a few minutes to make)\n"
+    "                       (default bench_paper_sheared.ckpt.h5, a few minutes to make)\n"
     "  --threads-list L     comma-separated thread counts, also LAMMPS's rank counts (default 1,2)\n"
     "  --export-lammps FILE also write the state as a LAMMPS data file to FILE\n"
     "  --no-lammps          skip the LAMMPS rows (by default they run when lmp is on PATH)\n"

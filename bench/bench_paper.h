@@ -19,7 +19,7 @@ namespace bench {
 struct Options {
   long steps = 20000;
   long repeats = 5;
-  std::string state = "bench_paper_state.ckpt.h5";
+  std::string state = "bench_paper_sheared.ckpt.h5";
   std::vector<int> threads = {1, 2};
   std::string export_path;
   bool lammps = true;

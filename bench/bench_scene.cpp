@@ -15,14 +15,21 @@ using namespace sim;
 
 namespace bench {
 
-// The paper scene generated, compressed and relaxed (no shear), its checkpoint written to state.
+// The paper scene generated, compressed and relaxed, then sheared to strain 0.2 at U = 1 cm/s
+// and dt = 8e-5 s (the regime campaign's settings at phi 0.671, a few seconds), its checkpoint
+// written to state. Timing a state that has been sheared matters: from rest few contacts slide,
+// so a kernel that branches on the Coulomb cap predicts its branches there and looks faster than
+// it is in a run (the scalar pair pass took 0.1 us per particle-step from rest, 0.19 in a run).
 void prepare_state(const std::string& state) {
   const std::string ini = std::string(SOURCE_DIR) + "/simulator/scenes/paper.ini";
   std::fprintf(stderr, "bench_paper: preparing the paper scene once (cached in %s)\n", state.c_str());
   std::vector<std::string> args = {"shearsim",
                                    "--config",
                                    ini,
-                                   "--protocol.strain_target=0",
+                                   "--protocol.strain_target=0.2",
+                                   "--protocol.wall_speed=0.01",
+                                   "--integration.dt=8e-5",
+                                   "--integration.dt_prepare=5e-5",
                                    "--output.sample_every=0",
                                    "--output.snapshot_every=0",
                                    "--output.checkpoint=" + state,

@@ -9,7 +9,7 @@ steps="${1:-20000}"
 rounds="${2:-3}"
 cmake -S "$root" -B "$root/build-ch-only" -DCMAKE_BUILD_TYPE=Release -DSHEARSIM_CH_ONLY=ON >/dev/null
 cmake --build "$root/build-ch-only" --target bench_paper -j"$(nproc)" >/dev/null
-state="$root/build/bench_paper_state.ckpt.h5"
+state="$root/build/bench_paper_sheared.ckpt.h5"
 full="$root/build/bin/bench_paper"
 only="$root/build-ch-only/bin/bench_paper"
 opts=(--state "$state" --threads-list 1 --no-lammps --identity-steps 0)

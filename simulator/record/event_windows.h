@@ -56,9 +56,21 @@ class EventWindows {
     m_ring.push_back({std::move(s), periodic});
     const double oldest = m_ring.back().s.strain - m_w.before;
     while (!m_ring.empty() && m_ring.front().s.strain < oldest) {
-      if (m_ring.front().periodic) out.append_snapshot(std::move(m_ring.front().s));  // window -1
+      if (m_ring.front().periodic)
+        out.append_snapshot(std::move(m_ring.front().s));  // window -1
+      else if (m_spare.size() < kSpares)
+        m_spare.push_back(std::move(m_ring.front().s));
       m_ring.pop_front();
     }
+  }
+  // A snapshot dropped from the ring, for the next one to be filled into: in a steady run the
+  // held snapshots then cost no allocation (fresh pages of a megabyte each, otherwise). Empty
+  // when there is none.
+  formats::Snapshot reuse() {
+    if (m_spare.empty()) return {};
+    formats::Snapshot s = std::move(m_spare.back());
+    m_spare.pop_back();
+    return s;
   }
   // The end of the run: periodic snapshots still held are written.
   template <class Out>
@@ -88,6 +100,8 @@ class EventWindows {
   EventWindowParams m_w;
   QuakeTrigger m_trigger;
   std::deque<Held> m_ring;
+  static constexpr std::size_t kSpares = 2;
+  std::vector<formats::Snapshot> m_spare;
   std::int64_t m_current = -1, m_next = 0;
   double m_open_until = -std::numeric_limits<double>::infinity();
 };

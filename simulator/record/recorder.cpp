@@ -167,30 +167,31 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
       m_events.on_sample(strain, row[formats::kNC], *m_writer);
   }
   if (m_writer && sink && wants_snapshot(step, stage)) {
-    formats::Snapshot s = snapshot(e, step, strain, *sink);
     if (stage == formats::kStageShear && m_events.active())
-      m_events.on_snapshot(std::move(s), wants_periodic_snapshot(step), *m_writer);
+      m_events.on_snapshot(snapshot(e, step, strain, *sink, m_events.reuse()), wants_periodic_snapshot(step),
+                           *m_writer);
     else
-      m_writer->append_snapshot(std::move(s));  // the writer's thread, if any, writes it
+      m_writer->append_snapshot(snapshot(e, step, strain, *sink));  // the writer's thread, if any, writes it
   }
 }
 
-formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink) {
-  formats::Snapshot s;
+formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink,
+                                     formats::Snapshot s) {
   const Particles& p = e.p;
   s.step = step;
   s.time = e.time;
   s.strain = strain;
-  s.position.reserve(3 * p.size());
-  s.velocity.reserve(3 * p.size());
-  s.spin.reserve(3 * p.size());
+  s.window = -1;
+  s.position.resize(3 * p.size());
+  s.velocity.resize(3 * p.size());
+  s.spin.resize(3 * p.size());
   for (std::size_t k = 0; k < p.size(); ++k)
     for (int d = 0; d < 3; ++d) {
-      s.position.push_back(p.x[k][d]);
-      s.velocity.push_back(p.v[k][d]);
-      s.spin.push_back(p.w[k][d]);
+      s.position[3 * k + d] = p.x[k][d];
+      s.velocity[3 * k + d] = p.v[k][d];
+      s.spin[3 * k + d] = p.w[k][d];
     }
-  static_cast<formats::ContactRows&>(s) = sink;
+  static_cast<formats::ContactRows&>(s) = sink;  // (vector assignment keeps s's storage)
   return s;
 }
 

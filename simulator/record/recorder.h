@@ -112,7 +112,9 @@ class Recorder {
 
   static Energies energies(const Engine& e);
   // A full snapshot of the engine's state with the contacts of sink.
-  static formats::Snapshot snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink);
+  // The snapshot of this step, filled into s (whose arrays, if it has any, are reused).
+  static formats::Snapshot snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink,
+                                    formats::Snapshot s = {});
   static double wall_power(const Engine& e);
 
  private:
