@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 
 namespace sim {
@@ -133,7 +134,7 @@ void sample_row(const Engine& e, const Audit& a, double strain, double shear_rat
 }
 
 void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double strain, double shear_rate,
-                          const ContactSink* sink, SampleClock clock) {
+                          ContactSink* sink, SampleClock clock) {
   const StepTally& t = e.tally;
   // Leapfrog form, like the dissipation terms (Engine::audit_powers): dt times this step's
   // power; prev_power is kept for the checkpoint layout.
@@ -175,7 +176,7 @@ void Recorder::after_step(const Engine& e, Audit& a, std::int32_t stage, double 
   }
 }
 
-formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink,
+formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double strain, ContactSink& sink,
                                      formats::Snapshot s) {
   const Particles& p = e.p;
   s.step = step;
@@ -191,7 +192,9 @@ formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double 
       s.velocity[3 * k + d] = p.v[k][d];
       s.spin[3 * k + d] = p.w[k][d];
     }
-  static_cast<formats::ContactRows&>(s) = sink;  // (vector assignment keeps s's storage)
+  // a swap instead of a copy: a megabyte less to stream through the stepping core's cache
+  std::swap(static_cast<formats::ContactRows&>(s), sink);
+  sink.clear();
   return s;
 }
 

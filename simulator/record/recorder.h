@@ -94,7 +94,7 @@ class Recorder {
   enum class SampleClock { kSteps, kNow, kNotNow };
   // After each engine step (or the set-up evaluation): integrates the audit and writes what is due.
   void after_step(const Engine& e, Audit& audit, std::int32_t stage, double strain, double shear_rate,
-                  const ContactSink* sink, SampleClock clock = SampleClock::kSteps);
+                  ContactSink* sink, SampleClock clock = SampleClock::kSteps);
   void flush();
   // The end of the run: periodic snapshots still held for the event windows are written.
   void finish();
@@ -112,8 +112,10 @@ class Recorder {
 
   static Energies energies(const Engine& e);
   // A full snapshot of the engine's state with the contacts of sink.
-  // The snapshot of this step, filled into s (whose arrays, if it has any, are reused).
-  static formats::Snapshot snapshot(const Engine& e, std::int64_t step, double strain, const ContactSink& sink,
+  // The snapshot of this step, filled into s (whose arrays, if it has any, are reused). The
+  // contact rows are taken from sink by a swap, not copied; sink is left empty (holding s's
+  // old storage for the next snapshot step).
+  static formats::Snapshot snapshot(const Engine& e, std::int64_t step, double strain, ContactSink& sink,
                                     formats::Snapshot s = {});
   static double wall_power(const Engine& e);
 
