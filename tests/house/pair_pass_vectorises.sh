@@ -11,7 +11,11 @@ set -u
 src="${1:?source dir}"
 cxx="${2:-g++}"
 eigen="${3:-/usr/include/eigen3}"
-"$cxx" --version 2>/dev/null | grep -q "GCC\|g++" || { echo "SKIP: needs GCC (its vectoriser's report)"; exit 77; }
+macros=$("$cxx" -dM -E -x c++ /dev/null 2>/dev/null)
+if ! grep -q "__GNUC__" <<<"$macros" || grep -q "__clang__" <<<"$macros"; then
+  echo "SKIP: needs GCC (its vectoriser's report); $cxx is not GCC"
+  exit 77
+fi
 header="$src/simulator/kernel/fast_forces.h"
 # the pair loop's line: the first per-pair loop of the header
 line=$(grep -n "for (std::size_t k = k0; k < k1; ++k)" "$header" | head -1 | cut -d: -f1)
