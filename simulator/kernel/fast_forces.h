@@ -8,6 +8,8 @@
 // cundall_strack.h), and the results written to the pair's own slots of PairTable::out.
 // A pair that does not touch writes zeros and resets its history. Nothing is summed here, so
 // the pass is a pure map: any split of the pairs between threads gives the same bits.
+// tests/house/pair_pass_vectorises.sh checks, from GCC's report, that it is vector code for
+// every law (small changes, such as passing an array as a pointer, can keep GCC from it).
 //
 // Sphere pass (gather). Each sphere adds up its own pairs in a fixed order: first those where
 // it is the second sphere j (in increasing i), then those where it is the first sphere i (in
