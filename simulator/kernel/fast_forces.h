@@ -222,61 +222,58 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   }
 }
 
-// Instruction sets of the pair pass. The loop above is compiled up to three times from the
-// same source: for the build's target (portable x86-64 unless SHEARSIM_ARCH says otherwise),
-// and, where the build's target lacks them, for x86-64-v3 (AVX2) and x86-64-v4 (AVX-512)
-// through GCC's target attribute; the fastest the CPU runs is taken at run time. Every
-// operation is IEEE-754 and none is fused (-ffp-contract=off), so all give the same bits
-// (tested). `portable` names the build's own target.
+// Instruction sets of the two passes. Each pass is compiled up to three times from the same
+// source: for the build's target (portable x86-64 unless SHEARSIM_ARCH says otherwise), and,
+// where the build's target lacks them, for x86-64-v3 (AVX2) and x86-64-v4 (AVX-512) through
+// GCC's target attribute; the fastest the CPU runs is taken at run time. Every operation is
+// IEEE-754 and none is fused (-ffp-contract=off), so all give the same bits (tested).
+// `portable` names the build's own target.
 enum class KernelIsa { portable, v3, v4 };
 KernelIsa kernel_isa();                      // the one in use (the best the CPU has, unless forced)
 KernelIsa best_kernel_isa();                 // the best the CPU has
 void force_kernel_isa(KernelIsa isa);        // for tests and benchmarks; throws if the CPU lacks it
 const char* kernel_isa_name(KernelIsa isa);
 
-// A variant exists only for instruction sets beyond the build's own (a build for AVX-512
-// already vectorises pair_loop itself for it).
+// f(), an always-inline lambda around one pass, inlined into a function of the target: its
+// code is then generated for that instruction set. A variant exists only for instruction sets
+// beyond the build's own (a build for AVX-512 already compiles the passes for it).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SHEARSIM_KERNEL_DISPATCH 1
 #ifndef __AVX512F__
 #define SHEARSIM_KERNEL_V4 1
-template <bool kTally, bool kPowerOne, class Law>
-__attribute__((target("arch=x86-64-v4"))) void pair_loop_v4(const Law& law, const Particles& p, VerletList& list,
-                                                            PairTable& pt, double dt_history, std::size_t k0,
-                                                            std::size_t k1) {
-  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
-}
+template <class F>
+__attribute__((target("arch=x86-64-v4"))) void run_v4(const F& f) { f(); }
 #endif
 #ifndef __AVX2__
 #define SHEARSIM_KERNEL_V3 1
-template <bool kTally, bool kPowerOne, class Law>
-__attribute__((target("arch=x86-64-v3"))) void pair_loop_v3(const Law& law, const Particles& p, VerletList& list,
-                                                            PairTable& pt, double dt_history, std::size_t k0,
-                                                            std::size_t k1) {
-  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
-}
+template <class F>
+__attribute__((target("arch=x86-64-v3"))) void run_v3(const F& f) { f(); }
 #endif
 #endif
 
-template <bool kTally, bool kPowerOne, class Law>
-void pair_loop_isa(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history,
-                   std::size_t k0, std::size_t k1) {
+// f() compiled for the instruction set in use.
+template <class F>
+void run_on_kernel_isa(const F& f) {
 #ifdef SHEARSIM_KERNEL_V4
-  if (kernel_isa() == KernelIsa::v4) return pair_loop_v4<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+  if (kernel_isa() == KernelIsa::v4) return run_v4(f);
 #endif
 #ifdef SHEARSIM_KERNEL_V3
-  if (kernel_isa() == KernelIsa::v3) return pair_loop_v3<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+  if (kernel_isa() == KernelIsa::v3) return run_v3(f);
 #endif
-  pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+  f();
 }
 
 template <bool kTally, class Law>
 void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
                std::size_t k1) {
   if (law.tangential.friction().power_one())
-    pair_loop_isa<kTally, true>(law, p, list, pt, dt_history, k0, k1);
+    run_on_kernel_isa([&]() __attribute__((always_inline)) {
+      pair_loop<kTally, true>(law, p, list, pt, dt_history, k0, k1);
+    });
   else
-    pair_loop_isa<kTally, false>(law, p, list, pt, dt_history, k0, k1);
+    run_on_kernel_isa([&]() __attribute__((always_inline)) {
+      pair_loop<kTally, false>(law, p, list, pt, dt_history, k0, k1);
+    });
 }
 
 // Pair record r's force, damping force, torque and tangential force on one of its spheres (of
@@ -396,34 +393,13 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   out = s;
 }
 
-// The sphere pass's instruction sets, as the pair pass's: its lanes are one AVX register.
-#ifdef SHEARSIM_KERNEL_V4
-template <bool kKick, bool kTally, class Law>
-__attribute__((target("arch=x86-64-v4"))) void gather_v4(const Law& law, Particles& p, const VerletList& list,
-                                                         const PairTable& pt, double dt, std::size_t a0,
-                                                         std::size_t a1, double* s_sum, BlockSums& out) {
-  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
-}
-#endif
-#ifdef SHEARSIM_KERNEL_V3
-template <bool kKick, bool kTally, class Law>
-__attribute__((target("arch=x86-64-v3"))) void gather_v3(const Law& law, Particles& p, const VerletList& list,
-                                                         const PairTable& pt, double dt, std::size_t a0,
-                                                         std::size_t a1, double* s_sum, BlockSums& out) {
-  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
-}
-#endif
-
+// The sphere pass for the instruction set in use (its lanes are one AVX register).
 template <bool kKick, bool kTally, class Law>
 void gather_isa(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
                 std::size_t a1, double* s_sum, BlockSums& out) {
-#ifdef SHEARSIM_KERNEL_V4
-  if (kernel_isa() == KernelIsa::v4) return gather_v4<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
-#endif
-#ifdef SHEARSIM_KERNEL_V3
-  if (kernel_isa() == KernelIsa::v3) return gather_v3<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
-#endif
-  gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+  run_on_kernel_isa([&]() __attribute__((always_inline)) {
+    gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
+  });
 }
 
 // Block sums combined in block order.

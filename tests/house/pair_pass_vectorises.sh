@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The production pair pass must be vector code for every contact law: GCC's own report
-# (-fopt-info-vec-optimized) on the pair loop of each law's x86-64-v4 variant, compiled with the
-# project's floating-point flags. Until this check existed, the frictional laws' pair pass had
-# silently stayed scalar (two pointer arguments kept GCC from vectorising it), at twice the run
-# time. A build property, not a timing: it reads the compiler's report only.
+# (-fopt-info-vec-optimized) on the pair loop of each law's pair pass (its x86-64-v4 variant),
+# compiled with the project's floating-point flags. Until this check existed, the frictional
+# laws' pair pass had silently stayed scalar (two pointer arguments kept GCC from vectorising
+# it), at twice the run time. A build property, not a timing: it reads the compiler's report.
 # (The form for alpha = 1, the paper's; with another alpha the law calls pow(), which GCC does
 # not vectorise.)
 #   tests/house/pair_pass_vectorises.sh <source dir> [c++ compiler] [Eigen include dir]
@@ -41,8 +41,8 @@ namespace sim {
 template <class List> struct Nth;
 template <class... F> struct Nth<contact::LawList<F...>> { using T = std::tuple_element_t<$i, std::tuple<F...>>; };
 using L = contact::HertzLaw<Nth<contact::Laws>::T>;
-template void pair_loop_v4<false, true, L>(const L&, const Particles&, VerletList&, PairTable&, double, std::size_t,
-                                           std::size_t);
+template void pair_pass<false, L>(const L&, const Particles&, VerletList&, PairTable&, double, std::size_t,
+                                  std::size_t);
 }
 CPP
   report=$("$cxx" "${flags[@]}" -c "$tmp/t.cpp" -o "$tmp/t.o" -fopt-info-vec-optimized 2>&1)
