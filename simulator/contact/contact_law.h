@@ -9,6 +9,7 @@
 #include "simulator/contact/cundall_strack.h"
 #include "simulator/contact/geometry.h"
 #include "simulator/contact/hertz_normal.h"
+#include "simulator/contact/lane_math.h"
 #include "simulator/contact/viscous_damping.h"
 
 namespace sim::contact {
@@ -38,16 +39,21 @@ struct ContactLaw {
     if constexpr (Tangential::active) tangential.update(g, xi, dt, r);
   }
 
-  // The normal part of evaluate() on plain doubles and without branches, for the vectorised
-  // kernel: returns F_N and sets the elastic part and whether the clamp acted.
-  double normal_lanes(double sqrt_dr, double delta, double ddelta_dt, double& f_el, bool& clamped) const {
+  // The normal part of evaluate() without branches, on doubles or lanes of them (T, see
+  // lane_math.h), for the production kernel: returns F_N and sets the elastic part, and
+  // `clamped` to 1 where the clamp acted, 0 elsewhere (a number, not a mask: see lane_math.h).
+  template <class T>
+  __attribute__((always_inline)) T normal_lanes(T sqrt_dr, T delta, T ddelta_dt, T& f_el, T& clamped) const {
     f_el = normal.force(sqrt_dr, delta);
-    double f_n = f_el;
-    clamped = false;
+    T f_n = f_el;
+    const T zero = splat<T>(0.0);
+    clamped = zero;
     if constexpr (Damping::active) {
       f_n += damping.force(sqrt_dr, ddelta_dt);
-      clamped = damping.limit_damping() & (f_n < 0.0);
-      f_n = clamped ? 0.0 : f_n;
+      const bool limit = damping.limit_damping();
+      const auto attractive = f_n < 0.0;
+      clamped = select(attractive, limit ? splat<T>(1.0) : zero, zero);
+      f_n = select(attractive, limit ? zero : f_n, f_n);
     }
     return f_n;
   }

@@ -18,6 +18,7 @@
 
 #include "simulator/contact/friction.h"
 #include "simulator/contact/geometry.h"
+#include "simulator/contact/lane_math.h"
 
 namespace sim::contact {
 
@@ -51,33 +52,33 @@ class CundallStrack {
     }
     r.f_t = f_t;
   }
-  // The same step on plain doubles and without branches, for the vectorised kernel
-  // (simulator/kernel/fast_forces.h): the cap becomes a factor that is exactly 1 where it is
-  // not reached, and it is tested on squares, |F_T|^2 > (mu |F_N|)^2. xi is updated in place.
-  template <bool kPowerOne>
-  void update_lanes(double nx, double ny, double nz, double sqrt_dr, double f_n_abs, double vtx, double vty,
-                    double vtz, double dt, double& xix, double& xiy, double& xiz, double& ftx, double& fty,
-                    double& ftz, double& mu_out, bool& capped_out, double& e_friction) const {
+  // The same step without branches, on doubles or lanes of them (T, see lane_math.h), for the
+  // production kernel (simulator/kernel/fast_forces.h): the cap becomes a factor that is
+  // exactly 1 where it is not reached, and it is tested on squares, |F_T|^2 > (mu |F_N|)^2. xi
+  // is updated in place; capped_out is 1 where the cap acted, 0 elsewhere.
+  template <bool kPowerOne, class T>
+  __attribute__((always_inline)) void update_lanes(T nx, T ny, T nz, T sqrt_dr, T f_n_abs, T vtx, T vty, T vtz, double dt, T& xix, T& xiy, T& xiz,
+                    T& ftx, T& fty, T& ftz, T& mu_out, T& capped_out, T& e_friction) const {
     xix += vtx * dt;
     xiy += vty * dt;
     xiz += vtz * dt;
-    const double xn = xix * nx + xiy * ny + xiz * nz;
+    const T xn = xix * nx + xiy * ny + xiz * nz;
     xix -= xn * nx;
     xiy -= xn * ny;
     xiz -= xn * nz;
-    const double k = m_k_t * sqrt_dr;
+    const T k = m_k_t * sqrt_dr;
     ftx = -k * xix;
     fty = -k * xiy;
     ftz = -k * xiz;
-    const double mu = m_friction.template mu_lanes<kPowerOne>(std::sqrt(vtx * vtx + vty * vty + vtz * vtz));
-    const double cap = mu * f_n_abs;
-    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    const bool capped = ft2 > cap * cap;
-    const double ft_mag = std::sqrt(ft2);
-    const double xi_mag = std::sqrt(xix * xix + xiy * xiy + xiz * xiz);
-    const double q = cap / (ft_mag > 0 ? ft_mag : 1.0);
-    const double scale = capped ? q : 1.0;
-    e_friction = capped ? cap * (1.0 - scale) * xi_mag : 0.0;
+    const T mu = m_friction.template mu_lanes<kPowerOne>(lane_sqrt(vtx * vtx + vty * vty + vtz * vtz));
+    const T cap = mu * f_n_abs;
+    const T ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const auto capped = ft2 > cap * cap;
+    const T ft_mag = lane_sqrt(ft2);
+    const T xi_mag = lane_sqrt(xix * xix + xiy * xiy + xiz * xiz);
+    const T q = cap / select(ft_mag > 0.0, ft_mag, splat<T>(1.0));
+    const T scale = select(capped, q, splat<T>(1.0));
+    e_friction = select(capped, cap * (1.0 - scale) * xi_mag, splat<T>(0.0));
     xix *= scale;
     xiy *= scale;
     xiz *= scale;
@@ -85,7 +86,7 @@ class CundallStrack {
     fty *= scale;
     ftz *= scale;
     mu_out = mu;
-    capped_out = capped;
+    capped_out = select(capped, splat<T>(1.0), splat<T>(0.0));
   }
   double energy(double sqrt_dr, double xi_sq) const { return 0.5 * m_k_t * sqrt_dr * xi_sq; }
   double energy(const Geometry& g, const Vec3& xi) const { return 0.5 * m_k_t * g.sqrt_dr * xi.squaredNorm(); }

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "simulator/contact/lane_math.h"
 #include "simulator/contact/params.h"
 
 namespace sim::contact {
@@ -28,8 +29,10 @@ struct NoFriction {
   static constexpr bool uses_mu0 = false, uses_v_c = false;
   static NoFriction from(const ContactParams&) { return {}; }
   double mu(double) const { return 0.0; }
-  template <bool kPowerOne>
-  double mu_lanes(double) const { return 0.0; }
+  template <bool kPowerOne, class T>
+  __attribute__((always_inline)) T mu_lanes(T) const {
+    return splat<T>(0.0);
+  }
   bool power_one() const { return true; }
 };
 
@@ -45,8 +48,10 @@ class CoulombFriction {
       throw std::invalid_argument("contact.mu0 must be > 0 for the Coulomb model (got " + std::to_string(mu0) + ")");
   }
   double mu(double /*slip_speed*/) const { return m_mu0; }
-  template <bool kPowerOne>
-  double mu_lanes(double) const { return m_mu0; }
+  template <bool kPowerOne, class T>
+  __attribute__((always_inline)) T mu_lanes(T) const {
+    return splat<T>(m_mu0);
+  }
   bool power_one() const { return true; }
 
  private:
@@ -74,11 +79,12 @@ class StribeckFriction {
   double mu(double v) const { return m_alpha_one ? mu_lanes<true>(v) : mu_lanes<false>(v); }
   // The vectorised kernel picks the form once per pass (power_one()), so that its loop holds
   // no call to pow() when alpha = 1.
-  template <bool kPowerOne>
-  double mu_lanes(double v) const {
-    const double v_eff = v > m_v_c ? v : m_v_c;
+  // T: double or Lanes8 (lane_math.h).
+  template <bool kPowerOne, class T>
+  __attribute__((always_inline)) T mu_lanes(T v) const {
+    const T v_eff = select(v > m_v_c, v, splat<T>(m_v_c));
     if constexpr (kPowerOne) return m_mu0 * (m_v_c / v_eff);
-    return m_mu0 * std::pow(v_eff / m_v_c, -m_alpha);
+    return m_mu0 * lane_pow(v_eff / m_v_c, -m_alpha);
   }
   bool power_one() const { return m_alpha_one; }
 

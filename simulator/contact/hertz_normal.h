@@ -24,7 +24,11 @@ class HertzNormal {
     if (!(k_n > 0)) throw std::invalid_argument("contact.k_n must be > 0 Pa (got " + std::to_string(k_n) + ")");
   }
   // sqrt_dr = sqrt(delta R_ij) (m), delta (m): the forms the vectorised kernel calls.
-  double force(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta; }
+  // (T: double or Lanes8, lane_math.h)
+  template <class T>
+  __attribute__((always_inline)) T force(T sqrt_dr, T delta) const {
+    return m_k_n * sqrt_dr * delta;
+  }
   double energy(double sqrt_dr, double delta) const { return m_k_n * sqrt_dr * delta * delta / 2.5; }
   double force(const Geometry& g) const { return force(g.sqrt_dr, g.delta); }
   double energy(const Geometry& g) const { return energy(g.sqrt_dr, g.delta); }

@@ -23,7 +23,10 @@ class ViscousDamping {
   ViscousDamping(double k_n, double tau, bool limit_damping) : m_k_n_tau(k_n * tau), m_limit(limit_damping) {
     if (!(tau >= 0)) throw std::invalid_argument("contact.tau must be >= 0 s (got " + std::to_string(tau) + ")");
   }
-  double force(double sqrt_dr, double ddelta_dt) const { return m_k_n_tau * sqrt_dr * ddelta_dt; }
+  template <class T>  // double or Lanes8 (lane_math.h)
+  __attribute__((always_inline)) T force(T sqrt_dr, T ddelta_dt) const {
+    return m_k_n_tau * sqrt_dr * ddelta_dt;
+  }
   double force(const Geometry& g) const { return force(g.sqrt_dr, g.ddelta_dt); }
   bool limit_damping() const { return m_limit; }
 

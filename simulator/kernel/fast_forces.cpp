@@ -46,7 +46,8 @@ void PairTable::build(const VerletList& list, const Particles& p, const Box& box
   xi_next.resize(list.keeps_history() ? n_pairs : 0);
   stride = n_pairs;
   out.assign(static_cast<std::size_t>(kRows) * stride, 0.0);
-  rec_storage.assign(kFields * n_pairs + 8, 0.0);
+  width = record_width(list.keeps_history());
+  rec_storage.assign(width * n_pairs + 8, 0.0);
   rec_offset = static_cast<std::size_t>(align64(rec_storage.data()) - rec_storage.data());
   built_from = list.n_builds();
 }

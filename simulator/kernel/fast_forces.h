@@ -31,53 +31,13 @@
 
 #include "simulator/kernel/forces.h"
 #include "simulator/kernel/lanes.h"
+#include "simulator/kernel/pair_lanes.h"
+#include "simulator/kernel/pair_math.h"
+#include "simulator/kernel/pair_table.h"
 #include "simulator/neighbour/verlet_list.h"
 #include "simulator/core/state.h"
 
 namespace sim {
-
-// Per-pair constants (rebuilt with the list) and per-pair results (rewritten every step).
-struct PairTable {
-  std::int64_t built_from = -1;  // VerletList::n_builds() of the list this table was made from
-  std::size_t n_pairs = 0;
-  std::vector<std::uint32_t> i, j;                    // the pair's spheres (i mobile, i < j)
-  // Periodic image of the pair: r_i - r_j + (-X0 cx, -Y0 cy, 0) is the minimum image, the
-  // same shift the list stores (-X0 round(dx / X0)), as two integers instead of two doubles.
-  std::vector<std::int32_t> cx, cy;
-  double lx = 0, ly = 0;
-  // The pairs in which sphere a is the second sphere: j_pairs[j_begin[a] .. j_begin[a+1]),
-  // in increasing i (so in increasing pair index).
-  std::vector<std::uint32_t> j_begin, j_pairs;
-  std::vector<Vec3> xi_next;  // the histories the pair pass writes (then swapped into the list)
-  std::vector<double> rec_storage;
-  std::size_t rec_offset = 0;
-
-  // Results. What the sphere pass reads for every pair, in both of its spheres' sums, is one
-  // 64-byte record per pair (one cache line): the unit normal from j to i, F_N on i along n
-  // (damping included), its damping part, and F_T on i (N).
-  enum Field { kNx, kNy, kNz, kFn, kFd, kFtx, kFty, kFtz, kFields };
-  // n_pairs records of kFields doubles, 64-byte aligned in the table's own storage (a copy
-  // of the table keeps the offset: still correct, perhaps not aligned)
-  double* records() { return rec_storage.data() + rec_offset; }
-  const double* records() const { return rec_storage.data() + rec_offset; }
-  // What only the first sphere's sums read (statistics and checks), as rows of n_pairs:
-  enum Row {
-    kSqrtDr,     // sqrt(delta R_ij), m; > 0 exactly when the pair touches
-    kRatio,      // delta / min(R_i, R_j)
-    kEFriction,  // energy dissipated by sliding this step, J
-    kFlags,      // 1 when the Coulomb cap acted, + 2 when limit_damping clamped F_N
-    kMu,         // friction coefficient used (statistics steps only)
-    kDelta,      // overlap, m (statistics steps only)
-    kRows
-  };
-  std::vector<double> out;
-  std::size_t stride = 0;
-  double* row(int r) { return out.data() + static_cast<std::size_t>(r) * stride; }
-  const double* row(int r) const { return out.data() + static_cast<std::size_t>(r) * stride; }
-
-  // Rebuilds the constants and the incidence from the list (after every list build).
-  void build(const VerletList& list, const Particles& p, const Box& box);
-};
 
 // Sums of one block of spheres: the step's statistics (StepTally, combined with merge_tally)
 // and the audit's powers and the finite check.
@@ -108,46 +68,13 @@ struct ThreadPlan {
   void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
 };
 
-// The x y z components of a vector of Vec3 as one flat array (Vec3 holds exactly three
-// doubles). Not v.data()->data(): for an empty vector (no history kept yet, no pairs) that is
-// a member call through a null pointer, undefined behaviour that UBSan reports.
-inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
-inline double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
 
-// v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n, for one pair of the pass.
-__attribute__((always_inline)) inline void slip_velocity(double nx, double ny, double nz, double ri, double rj,
-                                                         const double* wa, const double* wb, double vrx, double vry,
-                                                         double vrz, double& vtx, double& vty, double& vtz) {
-  const double ox = ri * wa[0] + rj * wb[0], oy = ri * wa[1] + rj * wb[1], oz = ri * wa[2] + rj * wb[2];
-  const double vcx = vrx - (oy * nz - oz * ny);
-  const double vcy = vry - (oz * nx - ox * nz);
-  const double vcz = vrz - (ox * ny - oy * nx);
-  const double vcn = vcx * nx + vcy * ny + vcz * nz;
-  vtx = vcx - vcn * nx;
-  vty = vcy - vcn * ny;
-  vtz = vcz - vcn * nz;
-}
-
-// A pair's record row: the normal, the normal force, its damping part and the tangential
-// force, all 0 for a pair apart.
-__attribute__((always_inline)) inline void store_pair_record(double* __restrict rk, bool touch, double nx, double ny,
-                                                             double nz, double f_n, double f_el, double ftx,
-                                                             double fty, double ftz) {
-  rk[PairTable::kNx] = touch ? nx : 0.0;
-  rk[PairTable::kNy] = touch ? ny : 0.0;
-  rk[PairTable::kNz] = touch ? nz : 0.0;
-  rk[PairTable::kFn] = touch ? f_n : 0.0;
-  rk[PairTable::kFd] = touch ? f_n - f_el : 0.0;
-  rk[PairTable::kFtx] = touch ? ftx : 0.0;
-  rk[PairTable::kFty] = touch ? fty : 0.0;
-  rk[PairTable::kFtz] = touch ? ftz : 0.0;
-}
-
-// The pair pass over pairs [k0, k1). dt_history: dt in a step, 0 for the set-up evaluation.
-// The new histories go to pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
+// The portable pair pass over pairs [k0, k1): pair_math on doubles, a loop GCC vectorises.
+// dt_history: dt in a step, 0 for the set-up evaluation. The new histories go to
+// pt.xi_next; after all pairs, list.m_xi.swap(pt.xi_next).
 template <bool kTally, bool kPowerOne, class Law>
-__attribute__((always_inline)) inline void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
-               std::size_t k1) {
+__attribute__((always_inline)) inline void pair_loop(const Law& law, const Particles& p, VerletList& list, PairTable& pt,
+                                                     double dt_history, std::size_t k0, std::size_t k1) {
   const double* __restrict x = flat(p.x);
   const double* __restrict v = flat(p.v);
   const double* __restrict w = flat(p.w);
@@ -163,6 +90,7 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   // reading and writing the same interleaved array would keep GCC from vectorising.
   const double* __restrict xi = Law::has_history ? flat(list.m_xi) : nullptr;
   double* __restrict xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
+  constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   double* __restrict rec = pt.records();
   double* __restrict o_sq = pt.row(PairTable::kSqrtDr);
   double* __restrict o_ratio = pt.row(PairTable::kRatio);
@@ -174,50 +102,36 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
 #pragma GCC ivdep
   for (std::size_t k = k0; k < k1; ++k) {
     const std::int32_t a = 3 * static_cast<std::int32_t>(pi[k]), b = 3 * static_cast<std::int32_t>(pj[k]);
-    const double dx = x[a] - x[b] + m_lx * static_cast<double>(cx[k]);
-    const double dy = x[a + 1] - x[b + 1] + m_ly * static_cast<double>(cy[k]);
-    const double dz = x[a + 2] - x[b + 2];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double ri = radius[pi[k]], rj = radius[pj[k]];
-    const double rs = ri + rj;
-    // written as "not apart" so that a non-finite position counts as touching and its NaN
-    // reaches the sphere pass's finite check, as in the reference kernel
-    const bool touch = !(rsq >= rs * rs);
-    const double r = std::sqrt(rsq);
-    const double inv_r = 1.0 / r;
-    const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-    const double delta = touch ? rs - r : 0.0;
-    const double r_eff = ri * rj / rs;  // as the reference kernel's R_i R_j / (R_i + R_j)
-    const double sqrt_dr = std::sqrt(delta * r_eff);
-    const double vrx = v[a] - v[b], vry = v[a + 1] - v[b + 1], vrz = v[a + 2] - v[b + 2];
-    const double ddelta_dt = -(vrx * nx + vry * ny + vrz * nz);
-    double f_el;
-    bool clamped;
-    const double f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);
-    double ftx = 0, fty = 0, ftz = 0, mu = 0, e_fric = 0;
-    bool capped = false;
+    PairIn<double> in;
+    in.dx = x[a] - x[b] + m_lx * static_cast<double>(cx[k]);
+    in.dy = x[a + 1] - x[b + 1] + m_ly * static_cast<double>(cy[k]);
+    in.dz = x[a + 2] - x[b + 2];
+    in.ri = radius[pi[k]];
+    in.rj = radius[pj[k]];
+    in.vrx = v[a] - v[b];
+    in.vry = v[a + 1] - v[b + 1];
+    in.vrz = v[a + 2] - v[b + 2];
     if constexpr (Law::has_history) {
-      double vtx, vty, vtz;
       // the spins read into locals, by index as x and v are: passed as pointers w + a, w + b
-      // they keep GCC from vectorising the loop (measured: the frictional laws' pair pass
-      // ran scalar before)
-      const double wa[3] = {w[a], w[a + 1], w[a + 2]}, wb[3] = {w[b], w[b + 1], w[b + 2]};
-      slip_velocity(nx, ny, nz, ri, rj, wa, wb, vrx, vry, vrz, vtx, vty, vtz);
-      double xix = xi[3 * k], xiy = xi[3 * k + 1], xiz = xi[3 * k + 2];
-      law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, std::abs(f_n), vtx, vty, vtz, dt_history, xix, xiy, xiz, ftx, fty,
-                                  ftz, mu, capped, e_fric);
-      xi_out[3 * k] = touch ? xix : 0.0;
-      xi_out[3 * k + 1] = touch ? xiy : 0.0;
-      xi_out[3 * k + 2] = touch ? xiz : 0.0;
+      // they kept GCC from vectorising the loop (the frictional laws' pass ran scalar)
+      for (int c = 0; c < 3; ++c) {
+        in.wa[c] = w[a + c];
+        in.wb[c] = w[b + c];
+        in.xi[c] = xi[3 * k + c];
+      }
     }
-    store_pair_record(rec + PairTable::kFields * k, touch, nx, ny, nz, f_n, f_el, ftx, fty, ftz);
-    o_sq[k] = sqrt_dr;
-    o_ratio[k] = delta / (ri < rj ? ri : rj);
-    o_ef[k] = touch ? e_fric : 0.0;
-    o_flags[k] = (touch & capped ? 1.0 : 0.0) + (touch & clamped ? 2.0 : 0.0);
+    PairOut<double> o;
+    pair_math<kPowerOne>(law, in, dt_history, o);
+    if constexpr (Law::has_history)
+      for (int c = 0; c < 3; ++c) xi_out[3 * k + c] = o.xi[c];
+    for (std::size_t f = 0; f < kWidth; ++f) rec[kWidth * k + f] = o.rec[f];
+    o_sq[k] = o.sqrt_dr;
+    o_ratio[k] = o.ratio;
+    o_ef[k] = o.e_fric;
+    o_flags[k] = o.flags;
     if constexpr (kTally) {
-      o_mu[k] = touch ? mu : 0.0;
-      o_delta[k] = delta;
+      o_mu[k] = o.mu;
+      o_delta[k] = o.delta;
     }
   }
 }
@@ -263,41 +177,52 @@ void run_on_kernel_isa(const F& f) {
   f();
 }
 
+// The pair pass over pairs [k0, k1) for the instruction set in use: with AVX-512 eight pairs
+// at a time (pair_lanes.h), otherwise the portable loop. Both give the same bits.
+template <bool kTally, bool kPowerOne, class Law>
+void pair_pass_form(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history,
+                    std::size_t k0, std::size_t k1) {
+#ifdef SHEARSIM_KERNEL_LANES
+  if (kernel_isa() == KernelIsa::v4)
+    return pair_loop_lanes<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1,
+                                              [&](std::size_t a, std::size_t b) __attribute__((always_inline)) {
+                                                pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, a, b);
+                                              });
+#endif
+  run_on_kernel_isa([&]() __attribute__((always_inline)) {
+    pair_loop<kTally, kPowerOne>(law, p, list, pt, dt_history, k0, k1);
+  });
+}
+
 template <bool kTally, class Law>
 void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& pt, double dt_history, std::size_t k0,
                std::size_t k1) {
   if (law.tangential.friction().power_one())
-    run_on_kernel_isa([&]() __attribute__((always_inline)) {
-      pair_loop<kTally, true>(law, p, list, pt, dt_history, k0, k1);
-    });
+    pair_pass_form<kTally, true>(law, p, list, pt, dt_history, k0, k1);
   else
-    run_on_kernel_isa([&]() __attribute__((always_inline)) {
-      pair_loop<kTally, false>(law, p, list, pt, dt_history, k0, k1);
-    });
+    pair_pass_form<kTally, false>(law, p, list, pt, dt_history, k0, k1);
 }
 
 // Pair record r's force, damping force, torque and tangential force on one of its spheres (of
 // radius ra), in lanes (lanes.h): added for sphere i (kOnI), subtracted for sphere j, the
-// torque added for both. The record's two halves are (nx ny nz F_N) and (F_d ftx fty ftz).
+// torque added for both.
 template <bool kOnI, bool kHistory>
 __attribute__((always_inline)) inline void add_pair_forces(const double* r, double ra, Lane4& f, Lane4& fd, Lane4& t,
                                                            Lane4& ftv) {
-  const Lane4 lo = load_lanes(r), hi = load_lanes(r + 4);
-  const Lane4 n = pick3<0, 1, 2>(lo), ft = pick3<1, 2, 3>(hi);
-  const Lane4 f_n = broadcast<PairTable::kFn>(lo), f_d = broadcast<PairTable::kFd - 4>(hi);
+  const Lane4 force = load_lanes(r + PairTable::kFx), damp = load_lanes(r + PairTable::kDx);
   if constexpr (kOnI) {
-    f += f_n * n + ft;
-    fd += f_d * n;
+    f += force;
+    fd += damp;
   } else {
-    f -= f_n * n + ft;
-    fd -= f_d * n;
+    f -= force;
+    fd -= damp;
   }
   if constexpr (kHistory) {
-    t += ra * (-cross_lanes(n, ft));
+    t += ra * load_lanes(r + PairTable::kCx);
     if constexpr (kOnI)
-      ftv += ft;
+      ftv += load_lanes(r + PairTable::kTx);
     else
-      ftv -= ft;
+      ftv -= load_lanes(r + PairTable::kTx);
   }
 }
 
@@ -336,6 +261,7 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
             std::size_t a1, double* s_sum, BlockSums& out) {
   BlockSums s{};
   const double* rec = pt.records();
+  constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   const double* sq = pt.row(PairTable::kSqrtDr);
   const double* ratio = pt.row(PairTable::kRatio);
   const double* ef = pt.row(PairTable::kEFriction);
@@ -350,14 +276,14 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
     double ssum = 0;
     for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
       const std::uint32_t k = pt.j_pairs[u];
-      add_pair_forces<false, Law::has_history>(rec + PairTable::kFields * k, ra, f, fdv, t, ftv);
+      add_pair_forces<false, Law::has_history>(rec + kWidth * k, ra, f, fdv, t, ftv);
       if constexpr (kTally) ssum += sq[k];
     }
     if (a < n_mob) {
       // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
       Lane4 fo = {}, to = {}, fdo = {}, fto = {};
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
-        add_pair_forces<true, Law::has_history>(rec + PairTable::kFields * k, ra, fo, fdo, to, fto);
+        add_pair_forces<true, Law::has_history>(rec + kWidth * k, ra, fo, fdo, to, fto);
         s.tally.e_friction += ef[k];
         s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
         s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);
@@ -419,11 +345,14 @@ void collect_sink(const Law& law, const VerletList& list, const PairTable& pt, C
   for (std::size_t k = 0; k < pt.n_pairs; ++k) {
     const double sq = pt.row(PairTable::kSqrtDr)[k], delta = pt.row(PairTable::kDelta)[k];
     if (!(sq > 0.0)) continue;
-    const double* r = pt.records() + PairTable::kFields * k;
-    const double no_history[3] = {0.0, 0.0, 0.0};
-    const double* xi = no_history;
-    if constexpr (Law::has_history) xi = list.m_xi[k].data();
-    sink.add(pt.i[k], pt.j[k], delta, r[PairTable::kFn], r + PairTable::kFtx, xi, law.normal.energy(sq, delta),
+    const double* r = pt.records() + PairTable::record_width(Law::has_history) * k;
+    const double zeros[3] = {0.0, 0.0, 0.0};
+    const double *xi = zeros, *f_t = zeros;  // a law without friction has neither
+    if constexpr (Law::has_history) {
+      xi = list.m_xi[k].data();
+      f_t = r + PairTable::kTx;
+    }
+    sink.add(pt.i[k], pt.j[k], delta, r[PairTable::kFn], f_t, xi, law.normal.energy(sq, delta),
              (static_cast<int>(pt.row(PairTable::kFlags)[k]) & 1) != 0);
   }
 }

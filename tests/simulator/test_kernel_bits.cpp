@@ -136,15 +136,20 @@ TEST(FastKernel, StribeckWithHugeVcEqualsCoulombBitForBit) {
 }
 
 // The pair pass compiled for the build's target, for x86-64-v3 and for x86-64-v4 (whichever
-// this CPU runs) gives the same bits: same trajectory, histories and statistics.
+// this CPU runs) gives the same bits: same trajectory, histories and statistics. With
+// x86-64-v4 the pair pass is the eight-pair form (kernel/pair_lanes.h), so this compares it
+// with the portable loop, for every law and for both forms of the Stribeck law's power.
 TEST(FastKernel, EveryInstructionSetGivesTheSameBits) {
   const KernelIsa best = best_kernel_isa();
   if (best == KernelIsa::portable) GTEST_SKIP() << "this CPU runs only the portable pair pass";
   const fs::path dir = scratch_dir("isa");
-  for (const std::string model : {"ch", "sh"}) {
+  const std::pair<std::string, double> cases[] = {{"ch", 1.0}, {"sh", 1.0}, {"sh", 0.6}, {"frictionless", 1.0}};
+  for (const auto& [model, alpha] : cases) {
+    SCOPED_TRACE(model + ", alpha " + std::to_string(alpha));
     const Prepared s = prepare(dir, {"contact.model=" + model});
     ContactParams cp = s.config.contact;
     cp.v_c = 1e-3;  // sh: most contacts on the weakening branch
+    cp.alpha = alpha;
     struct Run {
       std::vector<Vec3> x, v, w, f, xi;
       std::vector<double> tallies;

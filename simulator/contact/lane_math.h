@@ -1,0 +1,60 @@
+// simulator/contact/lane_math.h -- what the contact laws' branch-free forms need besides
+// + - * / and comparisons, for one double and for eight.
+//
+// The laws' `_lanes` forms (contact_law.h, cundall_strack.h, friction.h) are templates on the
+// value type T: double, which the portable pair pass's loop runs and GCC vectorises, or
+// Lanes8, eight pairs in one vector (GCC's vector extension: one AVX-512 register), which the
+// AVX-512 pair pass runs (kernel/pair_lanes.h). A comparison gives bool for double and Mask8
+// (-1 or 0 in each lane) for Lanes8; select() picks by it. Every lane operation is the IEEE
+// operation the double form does, so both give the same bits (-ffp-contract=off: nothing is
+// fused). The loops over lanes below become one vector instruction where the target has it
+// (vsqrtpd, vandpd), compiled with -fno-math-errno.
+#pragma once
+
+#include <cmath>
+
+namespace sim::contact {
+
+typedef double Lanes8 __attribute__((vector_size(64)));
+typedef decltype(Lanes8{} < Lanes8{}) Mask8;  // a comparison's result: -1 or 0 per lane
+
+inline double lane_sqrt(double x) { return std::sqrt(x); }
+__attribute__((always_inline)) inline Lanes8 lane_sqrt(Lanes8 x) {
+  Lanes8 r;
+  for (int l = 0; l < 8; ++l) r[l] = std::sqrt(x[l]);
+  return r;
+}
+inline double lane_abs(double x) { return std::abs(x); }
+__attribute__((always_inline)) inline Lanes8 lane_abs(Lanes8 x) {
+  Lanes8 r;
+  for (int l = 0; l < 8; ++l) r[l] = std::abs(x[l]);
+  return r;
+}
+// b^e lane by lane (no vector pow: eight calls of the same std::pow)
+inline double lane_pow(double b, double e) { return std::pow(b, e); }
+__attribute__((always_inline)) inline Lanes8 lane_pow(Lanes8 b, double e) {
+  Lanes8 r;
+  for (int l = 0; l < 8; ++l) r[l] = std::pow(b[l], e);
+  return r;
+}
+
+inline double select(bool m, double a, double b) { return m ? a : b; }
+// by the bits (m is -1 or 0 in each lane): GCC 12 turns m ? a : b, for a mask passed in as a
+// value, into a branch a lane; this form becomes one masked move
+__attribute__((always_inline)) inline Lanes8 select(Mask8 m, Lanes8 a, Lanes8 b) {
+  return (Lanes8)(((Mask8)a & m) | ((Mask8)b & ~m));
+}
+
+// c in every lane
+template <class T>
+T splat(double c);
+template <>
+inline double splat<double>(double c) {
+  return c;
+}
+template <>
+__attribute__((always_inline)) inline Lanes8 splat<Lanes8>(double c) {
+  return Lanes8{c, c, c, c, c, c, c, c};
+}
+
+}  // namespace sim::contact

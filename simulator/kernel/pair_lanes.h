@@ -1,0 +1,176 @@
+// simulator/kernel/pair_lanes.h -- the AVX-512 pair pass: eight pairs at a time in one vector
+// per quantity (contact::Lanes8), with the pairs' results transposed in registers into whole
+// 64-byte record rows.
+//
+// The portable pair pass (pair_loop in fast_forces.h) is a loop GCC vectorises by itself; GCC
+// then writes each pair's 8 or 16 record values with one scalar store each. Here the same
+// pair_math runs on lanes of eight consecutive pairs, its record values are transposed (two
+// 8 x 8 transposes of shuffles) and stored as whole rows, and the histories, which lie three
+// doubles a pair, are (de)interleaved with two shuffles a component. The sphere data are
+// built lane by lane from the spheres' arrays. The same operations in the same order as the
+// portable pass: the same bits (tested: test_kernel's instruction-set check).
+//
+// Compiled only inside a function for x86-64-v4 (fast_forces.h, run_v4): GCC's vector code
+// for Lanes8 is then AVX-512.
+#pragma once
+
+// GCC on x86-64 only (vector extension, target attribute); elsewhere the portable pass runs.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SHEARSIM_KERNEL_LANES 1
+
+#include <cstdint>
+#include <cstring>
+
+#include <immintrin.h>
+
+#include "simulator/contact/lane_math.h"
+#include "simulator/kernel/pair_math.h"
+#include "simulator/kernel/pair_table.h"
+
+namespace sim {
+
+using contact::Lanes8;
+using contact::Mask8;
+
+__attribute__((always_inline)) inline Lanes8 load8(const double* p) {
+  Lanes8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+__attribute__((always_inline)) inline void store8(double* p, Lanes8 v) { std::memcpy(p, &v, sizeof v); }
+
+// base[s[l]] in lane l
+__attribute__((always_inline)) inline Lanes8 gather8(const double* base, const std::uint32_t* s) {
+  return Lanes8{base[s[0]], base[s[1]], base[s[2]], base[s[3]], base[s[4]], base[s[5]], base[s[6]], base[s[7]]};
+}
+
+// The 3-vectors v[s[0]] .. v[s[7]] of an array of them (x y z, 24 bytes each) as three lanes
+// x, y, z: each loaded whole (a masked load of 3 doubles, which never reads past the array),
+// then transposed with 11 shuffles. Measured (bench_paper, AMD EPYC with AVX-512): a CH step
+// took 0.62 of the reference kernel's time this way, 0.73 with AVX-512 gathers (vgatherdpd).
+__attribute__((always_inline, target("arch=x86-64-v4"))) inline void load_vec3x8(const double* v,
+                                                                                const std::uint32_t* s,
+                                                                                Lanes8& x, Lanes8& y, Lanes8& z) {
+  typedef double D4 __attribute__((vector_size(32)));
+  Lanes8 q[4];
+  for (int l = 0; l < 4; ++l) {
+    const D4 lo = (D4)_mm256_maskz_loadu_pd(0x7, v + 3 * static_cast<std::size_t>(s[l]));
+    const D4 hi = (D4)_mm256_maskz_loadu_pd(0x7, v + 3 * static_cast<std::size_t>(s[l + 4]));
+    q[l] = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);  // [v_l | v_l+4]
+  }
+  // x0 x1 z0 z1 | x4 x5 z4 z5,  y0 y1 0 0 | y4 y5 0 0,  and the same for 2 3 | 6 7
+  const Lanes8 t0 = __builtin_shuffle(q[0], q[1], Mask8{0, 8, 2, 10, 4, 12, 6, 14});
+  const Lanes8 t1 = __builtin_shuffle(q[0], q[1], Mask8{1, 9, 3, 11, 5, 13, 7, 15});
+  const Lanes8 t2 = __builtin_shuffle(q[2], q[3], Mask8{0, 8, 2, 10, 4, 12, 6, 14});
+  const Lanes8 t3 = __builtin_shuffle(q[2], q[3], Mask8{1, 9, 3, 11, 5, 13, 7, 15});
+  x = __builtin_shuffle(t0, t2, Mask8{0, 1, 8, 9, 4, 5, 12, 13});
+  z = __builtin_shuffle(t0, t2, Mask8{2, 3, 10, 11, 6, 7, 14, 15});
+  y = __builtin_shuffle(t1, t3, Mask8{0, 1, 8, 9, 4, 5, 12, 13});
+}
+
+// Eight int32 as doubles (exact).
+__attribute__((always_inline)) inline Lanes8 to_lanes(const std::int32_t* p) {
+  typedef std::int32_t I8 __attribute__((vector_size(32)));
+  I8 v;
+  std::memcpy(&v, p, sizeof v);
+  return __builtin_convertvector(v, Lanes8);
+}
+
+// Rows r[0..7] (row f: field f of pairs 0..7) transposed in place: row p becomes pair p's
+// fields 0..7.
+__attribute__((always_inline)) inline void transpose8(Lanes8 r[8]) {
+  Lanes8 u[8], v[8];
+  for (int q = 0; q < 8; q += 2) {
+    u[q] = __builtin_shuffle(r[q], r[q + 1], Mask8{0, 8, 2, 10, 4, 12, 6, 14});
+    u[q + 1] = __builtin_shuffle(r[q], r[q + 1], Mask8{1, 9, 3, 11, 5, 13, 7, 15});
+  }
+  for (int q = 0; q < 8; q += 4)
+    for (int s = 0; s < 2; ++s) {
+      v[q + s] = __builtin_shuffle(u[q + s], u[q + s + 2], Mask8{0, 1, 8, 9, 4, 5, 12, 13});
+      v[q + s + 2] = __builtin_shuffle(u[q + s], u[q + s + 2], Mask8{2, 3, 10, 11, 6, 7, 14, 15});
+    }
+  for (int s = 0; s < 4; ++s) {
+    r[s] = __builtin_shuffle(v[s], v[s + 4], Mask8{0, 1, 2, 3, 8, 9, 10, 11});
+    r[s + 4] = __builtin_shuffle(v[s], v[s + 4], Mask8{4, 5, 6, 7, 12, 13, 14, 15});
+  }
+}
+
+// 24 doubles x0 y0 z0 x1 ... z7 into the lanes x, y, z, and back.
+__attribute__((always_inline)) inline void deinterleave3(const double* p, Lanes8 c[3]) {
+  const Lanes8 l0 = load8(p), l1 = load8(p + 8), l2 = load8(p + 16);
+  c[0] = __builtin_shuffle(__builtin_shuffle(l0, l1, Mask8{0, 3, 6, 9, 12, 15, 0, 0}), l2,
+                           Mask8{0, 1, 2, 3, 4, 5, 10, 13});
+  c[1] = __builtin_shuffle(__builtin_shuffle(l0, l1, Mask8{1, 4, 7, 10, 13, 0, 0, 0}), l2,
+                           Mask8{0, 1, 2, 3, 4, 8, 11, 14});
+  c[2] = __builtin_shuffle(__builtin_shuffle(l0, l1, Mask8{2, 5, 8, 11, 14, 0, 0, 0}), l2,
+                           Mask8{0, 1, 2, 3, 4, 9, 12, 15});
+}
+__attribute__((always_inline)) inline void interleave3(const Lanes8 c[3], double* p) {
+  store8(p, __builtin_shuffle(__builtin_shuffle(c[0], c[1], Mask8{0, 8, 0, 1, 9, 0, 2, 10}), c[2],
+                              Mask8{0, 1, 8, 3, 4, 9, 6, 7}));
+  store8(p + 8, __builtin_shuffle(__builtin_shuffle(c[0], c[1], Mask8{0, 3, 11, 0, 4, 12, 0, 5}), c[2],
+                                  Mask8{10, 1, 2, 11, 4, 5, 12, 7}));
+  store8(p + 16, __builtin_shuffle(__builtin_shuffle(c[0], c[1], Mask8{13, 0, 6, 14, 0, 7, 15, 0}), c[2],
+                                   Mask8{0, 13, 2, 3, 14, 5, 6, 15}));
+}
+
+// The pair pass over pairs [k0, k1) eight at a time; the remaining (k1 - k0) % 8 pairs go to
+// tail(k, k1), the portable loop. Arguments as pair_loop's.
+template <bool kTally, bool kPowerOne, class Law, class Tail>
+__attribute__((target("arch=x86-64-v4"))) void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list,
+                                                               PairTable& pt, double dt_history, std::size_t k0,
+                                                               std::size_t k1, const Tail& tail) {
+  const double* x = flat(p.x);
+  const double* v = flat(p.v);
+  const double* w = flat(p.w);
+  const double* radius = p.radius.data();
+  const double m_lx = -pt.lx, m_ly = -pt.ly;
+  const double* xi = Law::has_history ? flat(list.m_xi) : nullptr;
+  double* xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
+  constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
+  double* rec = pt.records();
+  std::size_t k = k0;
+  for (; k + 8 <= k1; k += 8) {
+    const std::uint32_t* si = pt.i.data() + k;
+    const std::uint32_t* sj = pt.j.data() + k;
+    Lanes8 xa[3], xb[3], va[3], vb[3];
+    load_vec3x8(x, si, xa[0], xa[1], xa[2]);
+    load_vec3x8(x, sj, xb[0], xb[1], xb[2]);
+    load_vec3x8(v, si, va[0], va[1], va[2]);
+    load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
+    PairIn<Lanes8> in;
+    in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + k);
+    in.dy = xa[1] - xb[1] + m_ly * to_lanes(pt.cy.data() + k);
+    in.dz = xa[2] - xb[2];
+    in.ri = gather8(radius, si);
+    in.rj = gather8(radius, sj);
+    in.vrx = va[0] - vb[0];
+    in.vry = va[1] - vb[1];
+    in.vrz = va[2] - vb[2];
+    if constexpr (Law::has_history) {
+      load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
+      load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
+      deinterleave3(xi + 3 * k, in.xi);
+    }
+    PairOut<Lanes8> o;
+    pair_math<kPowerOne>(law, in, dt_history, o);
+    if constexpr (Law::has_history) interleave3(o.xi, xi_out + 3 * k);
+    for (std::size_t half = 0; half < kWidth; half += 8) {
+      transpose8(o.rec + half);
+      for (std::size_t q = 0; q < 8; ++q) store8(rec + kWidth * (k + q) + half, o.rec[half + q]);
+    }
+    store8(pt.row(PairTable::kSqrtDr) + k, o.sqrt_dr);
+    store8(pt.row(PairTable::kRatio) + k, o.ratio);
+    store8(pt.row(PairTable::kEFriction) + k, o.e_fric);
+    store8(pt.row(PairTable::kFlags) + k, o.flags);
+    if constexpr (kTally) {
+      store8(pt.row(PairTable::kMu) + k, o.mu);
+      store8(pt.row(PairTable::kDelta) + k, o.delta);
+    }
+  }
+  if (k < k1) tail(k, k1);
+}
+
+}  // namespace sim
+
+#endif  // SHEARSIM_KERNEL_LANES

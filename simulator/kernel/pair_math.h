@@ -1,0 +1,110 @@
+// simulator/kernel/pair_math.h -- one step of one pair's contact, on doubles or on lanes of
+// eight pairs: the arithmetic both pair passes share.
+//
+// T is double (the portable pair pass, a loop over pairs that GCC vectorises) or
+// contact::Lanes8 (the AVX-512 pair pass, eight pairs at a time; kernel/pair_lanes.h). The
+// two passes differ only in how they load a pair's spheres and store its results; the
+// operations here are the same for both, in the same order, so they give the same bits.
+#pragma once
+
+#include "simulator/contact/lane_math.h"
+
+namespace sim {
+
+// What a pair's step reads: the minimum-image separation r_i - r_j (m), the radii (m), the
+// relative velocity v_i - v_j (m/s), the spins (rad/s) and the history before the step (m).
+template <class T>
+struct PairIn {
+  T dx, dy, dz, ri, rj, vrx, vry, vrz;
+  T wa[3], wb[3], xi[3];  // laws with friction only
+};
+
+// What it gives: the pair's record in PairTable::Field order (0 for a pair apart), the history
+// after the step, and the rows of PairTable::Row.
+template <class T>
+struct PairOut {
+  T rec[16];
+  T xi[3];
+  T sqrt_dr, ratio, e_fric, flags, mu, delta;
+};
+
+// v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n.
+template <class T>
+__attribute__((always_inline)) inline void slip_velocity(T nx, T ny, T nz, const PairIn<T>& in, T& vtx, T& vty,
+                                                         T& vtz) {
+  const T ox = in.ri * in.wa[0] + in.rj * in.wb[0], oy = in.ri * in.wa[1] + in.rj * in.wb[1],
+          oz = in.ri * in.wa[2] + in.rj * in.wb[2];
+  const T vcx = in.vrx - (oy * nz - oz * ny);
+  const T vcy = in.vry - (oz * nx - ox * nz);
+  const T vcz = in.vrz - (ox * ny - oy * nx);
+  const T vcn = vcx * nx + vcy * ny + vcz * nz;
+  vtx = vcx - vcn * nx;
+  vty = vcy - vcn * ny;
+  vtz = vcz - vcn * nz;
+}
+
+// The pair's step without branches: contact test on squares, one sqrt and one division for
+// the normal, the law's normal and tangential parts. dt_history: dt in a step, 0 for the
+// set-up evaluation.
+template <bool kPowerOne, class Law, class T>
+__attribute__((always_inline)) inline void pair_math(const Law& law, const PairIn<T>& in, double dt_history,
+                                                     PairOut<T>& o) {
+  using contact::select;
+  const T zero = contact::splat<T>(0.0);
+  const T rsq = in.dx * in.dx + in.dy * in.dy + in.dz * in.dz;
+  const T rs = in.ri + in.rj;
+  // "apart" is false for a non-finite position: such a pair counts as touching, and its NaN
+  // reaches the sphere pass's finite check, as in the reference kernel. (Selects by apart
+  // rather than by its negation: GCC 12 builds a negated 512-bit mask lane by lane.)
+  const auto apart = rsq >= rs * rs;
+  const T r = contact::lane_sqrt(rsq);
+  const T inv_r = 1.0 / r;
+  const T nx = in.dx * inv_r, ny = in.dy * inv_r, nz = in.dz * inv_r;
+  const T delta = select(apart, zero, rs - r);
+  const T r_eff = in.ri * in.rj / rs;  // as the reference kernel's R_i R_j / (R_i + R_j)
+  const T sqrt_dr = contact::lane_sqrt(delta * r_eff);
+  const T ddelta_dt = -(in.vrx * nx + in.vry * ny + in.vrz * nz);
+  T f_el, clamped;
+  const T f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);
+  T ftx = zero, fty = zero, ftz = zero, mu = zero, e_fric = zero, capped = zero;
+  if constexpr (Law::has_history) {
+    T vtx, vty, vtz;
+    slip_velocity(nx, ny, nz, in, vtx, vty, vtz);
+    T xix = in.xi[0], xiy = in.xi[1], xiz = in.xi[2];
+    law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, contact::lane_abs(f_n), vtx, vty, vtz,
+                                                    dt_history, xix, xiy, xiz, ftx, fty, ftz, mu, capped, e_fric);
+    o.xi[0] = select(apart, zero, xix);
+    o.xi[1] = select(apart, zero, xiy);
+    o.xi[2] = select(apart, zero, xiz);
+  }
+  // the record: the sphere pass's former per-pair sums, done here in lanes of pairs
+  const T f_d = f_n - f_el;
+  o.rec[0] = select(apart, zero, f_n * nx + ftx);
+  o.rec[1] = select(apart, zero, f_n * ny + fty);
+  o.rec[2] = select(apart, zero, f_n * nz + ftz);
+  o.rec[3] = select(apart, zero, f_n);
+  o.rec[4] = select(apart, zero, f_d * nx);
+  o.rec[5] = select(apart, zero, f_d * ny);
+  o.rec[6] = select(apart, zero, f_d * nz);
+  o.rec[7] = select(apart, zero, f_d);
+  if constexpr (Law::has_history) {
+    o.rec[8] = select(apart, zero, -(ny * ftz - nz * fty));
+    o.rec[9] = select(apart, zero, -(nz * ftx - nx * ftz));
+    o.rec[10] = select(apart, zero, -(nx * fty - ny * ftx));
+    o.rec[11] = zero;
+    o.rec[12] = select(apart, zero, ftx);
+    o.rec[13] = select(apart, zero, fty);
+    o.rec[14] = select(apart, zero, ftz);
+    o.rec[15] = zero;
+  }
+  o.sqrt_dr = sqrt_dr;
+  o.ratio = delta / select(in.ri < in.rj, in.ri, in.rj);
+  // e_fric is +0 already for a pair apart (its cap test, 0 > cap^2, is false, also for a NaN);
+  // a select by `apart` on top would make GCC combine the two masks and build them lane by lane
+  o.e_fric = e_fric;
+  o.flags = select(apart, zero, capped + 2.0 * clamped);
+  o.mu = select(apart, zero, mu);
+  o.delta = delta;
+}
+
+}  // namespace sim
