@@ -74,11 +74,17 @@ class CundallStrack {
     const T cap = mu * f_n_abs;
     const T ft2 = ftx * ftx + fty * fty + ftz * ftz;
     const auto capped = ft2 > cap * cap;
-    const T ft_mag = lane_sqrt(ft2);
-    const T xi_mag = lane_sqrt(xix * xix + xiy * xiy + xiz * xiz);
-    const T q = cap / select(ft_mag > 0.0, ft_mag, splat<T>(1.0));
-    const T scale = select(capped, q, splat<T>(1.0));
-    e_friction = select(capped, cap * (1.0 - scale) * xi_mag, splat<T>(0.0));
+    T scale = splat<T>(1.0);
+    e_friction = splat<T>(0.0);
+    // eight pairs of which none slides (most, in the paper's runs) skip two square roots and
+    // a division; their values are those of the select below where not capped
+    if (may_any(capped)) {
+      const T ft_mag = lane_sqrt(ft2);
+      const T xi_mag = lane_sqrt(xix * xix + xiy * xiy + xiz * xiz);
+      const T q = cap / select(ft_mag > 0.0, ft_mag, splat<T>(1.0));
+      scale = select(capped, q, splat<T>(1.0));
+      e_friction = select(capped, cap * (1.0 - scale) * xi_mag, splat<T>(0.0));
+    }
     xix *= scale;
     xiy *= scale;
     xiz *= scale;

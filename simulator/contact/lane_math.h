@@ -45,6 +45,15 @@ __attribute__((always_inline)) inline Lanes8 select(Mask8 m, Lanes8 a, Lanes8 b)
   return (Lanes8)(((Mask8)a & m) | ((Mask8)b & ~m));
 }
 
+// false only when no lane of m is set. For one double it is always true: the portable loop
+// over pairs then keeps no branch (GCC vectorises it), and skips nothing.
+inline bool may_any(bool) { return true; }
+__attribute__((always_inline)) inline bool may_any(Mask8 m) {
+  long r = 0;
+  for (int l = 0; l < 8; ++l) r |= m[l];
+  return r != 0;
+}
+
 // c in every lane
 template <class T>
 T splat(double c);

@@ -1,15 +1,19 @@
 // simulator/kernel/fast_forces.h -- the production force kernel: a pass over pairs, then a
 // pass over spheres.
 //
-// Pair pass (pair_pass). For every listed pair k, with no branches so that GCC vectorises
-// it: separation from the positions and the pair's periodic shift, the contact test on
-// squares (r^2 < (R_i + R_j)^2), one sqrt and one division (1/r) for the normal, the contact
-// law's normal and tangential parts in their branch-free forms (contact_law.h,
-// cundall_strack.h), and the results written to the pair's own slots of PairTable::out.
-// A pair that does not touch writes zeros and resets its history. Nothing is summed here, so
-// the pass is a pure map: any split of the pairs between threads gives the same bits.
-// tests/house/pair_pass_vectorises.sh checks, from GCC's report, that it is vector code for
-// every law (small changes, such as passing an array as a pointer, can keep GCC from it).
+// Pair pass (pair_pass). For every listed pair k, with no branches (pair_math.h): separation
+// from the positions and the pair's periodic shift, the contact test on squares
+// (r^2 < (R_i + R_j)^2), one sqrt and one division (1/r) for the normal, the contact law's
+// normal and tangential parts in their branch-free forms (contact_law.h, cundall_strack.h),
+// and the results written to the pair's own slots of the PairTable (pair_table.h): a record
+// of the force, damping force, torque per lever arm and tangential force on i, ready for the
+// sphere pass to add, and rows of statistics. A pair that does not touch writes zeros and
+// resets its history. Nothing is summed here, so the pass is a pure map: any split of the
+// pairs between threads gives the same bits. Two forms of it, with the same bits (tested):
+// on a CPU with AVX-512, eight pairs at a time in explicit vectors (pair_lanes.h); elsewhere
+// a loop that GCC vectorises by itself (pair_loop below). tests/house/pair_pass_vectorises.sh
+// checks, from GCC's report, that the loop is vector code for every law (small changes, such
+// as passing an array as a pointer, can keep GCC from it).
 //
 // Sphere pass (gather). Each sphere adds up its own pairs in a fixed order: first those where
 // it is the second sphere j (in increasing i), then those where it is the first sphere i (in
@@ -284,14 +288,6 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
       Lane4 fo = {}, to = {}, fdo = {}, fto = {};
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
         add_pair_forces<true, Law::has_history>(rec + kWidth * k, ra, fo, fdo, to, fto);
-        s.tally.e_friction += ef[k];
-        s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
-        s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);
-        if (ratio[k] > s.tally.max_overlap_ratio) {
-          s.tally.max_overlap_ratio = ratio[k];
-          s.tally.worst_i = static_cast<std::uint32_t>(a);
-          s.tally.worst_j = pt.j[k];
-        }
         if constexpr (kTally) {
           ssum += sq[k];
           if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
@@ -315,6 +311,20 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
     p.f_tang[a] = ft3;
     if constexpr (kTally) s_sum[a] = ssum;
     if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f3, t3, fd3, ft3, s);
+  }
+  // the block's own pairs (i among its spheres: one contiguous range of pairs), in pair order
+  if (a0 < n_mob) {
+    const std::uint32_t k_end = list.m_begin[std::min(a1, n_mob)];
+    for (std::uint32_t k = list.m_begin[a0]; k < k_end; ++k) {
+      s.tally.e_friction += ef[k];
+      s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
+      s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);
+      if (ratio[k] > s.tally.max_overlap_ratio) {
+        s.tally.max_overlap_ratio = ratio[k];
+        s.tally.worst_i = pt.i[k];
+        s.tally.worst_j = pt.j[k];
+      }
+    }
   }
   out = s;
 }

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The production pair pass must be vector code for every contact law: GCC's own report
-# (-fopt-info-vec-optimized) on the pair loop of each law's pair pass (its x86-64-v4 variant),
-# compiled with the project's floating-point flags. Until this check existed, the frictional
+# The portable pair pass must be vector code for every contact law: GCC's own report
+# (-fopt-info-vec-optimized) on the pair loop of each law's pair pass (its x86-64-v4 variant,
+# which also does the last (n mod 8) pairs of the AVX-512 form), compiled with the project's
+# floating-point flags. The same loop is what runs on CPUs without AVX-512 (its x86-64-v3 or
+# portable variant). Until this check existed, the frictional
 # laws' pair pass had silently stayed scalar (two pointer arguments kept GCC from vectorising
 # it), at twice the run time. A build property, not a timing: it reads the compiler's report.
 # (The form for alpha = 1, the paper's; with another alpha the law calls pow(), which GCC does
