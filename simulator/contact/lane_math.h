@@ -9,6 +9,11 @@
 // operation the double form does, so both give the same bits (-ffp-contract=off: nothing is
 // fused). The loops over lanes below become one vector instruction where the target has it
 // (vsqrtpd, vandpd), compiled with -fno-math-errno.
+//
+// GCC 12 and 512-bit masks: a mask that is negated, combined with another (&, nested
+// selects) or handed out of the function that made it is built lane by lane, with a compare
+// and a branch per lane (seen in the assembly; once an internal compiler error). So the laws
+// use a mask only in selects next to its comparison, and hand results out as numbers (1 or 0).
 #pragma once
 
 #include <cmath>

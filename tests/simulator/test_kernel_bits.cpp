@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -162,11 +163,15 @@ TEST(FastKernel, EveryInstructionSetGivesTheSameBits) {
       auto e = engine_from(s, cp, Engine::Kernel::fast, 1);
       e->setup_forces();
       Run r;
+      std::int64_t slid = 0;
       for (int k = 1; k <= 300; ++k) {
         e->step(k % 10 == 0, nullptr);
         const auto t = tally_fields(e->tally);
         r.tallies.insert(r.tallies.end(), t.begin(), t.end());
+        if (k % 10 == 0) slid += e->tally.n_sliding;
       }
+      // the cap must act (the eight-pair form skips its arithmetic where no pair slides)
+      if (model != "frictionless") EXPECT_GT(slid, 0);
       r.x = e->p.x;
       r.v = e->p.v;
       r.w = e->p.w;
