@@ -3,15 +3,16 @@
 // 64-byte record rows.
 //
 // The portable pair pass (pair_loop in fast_forces.h) is a loop GCC vectorises by itself; GCC
-// then writes each pair's 8 or 16 record values with one scalar store each. Here the same
-// pair_math runs on lanes of eight consecutive pairs, its record values are transposed (two
-// 8 x 8 transposes of shuffles) and stored as whole rows, and the histories, which lie three
-// doubles a pair, are (de)interleaved with two shuffles a component. The sphere data are
-// built lane by lane from the spheres' arrays. The same operations in the same order as the
-// portable pass: the same bits (tested: test_kernel's instruction-set check).
+// then builds every sphere value from scalar loads and writes each pair's 8 or 16 record
+// values with one scalar store each. Here the same pair_math runs on lanes of eight
+// consecutive pairs. Each sphere's position, velocity and spin is loaded whole and the eight
+// are transposed into lanes (load_vec3x8); the record values are transposed back (8 x 8
+// transposes of shuffles) and stored as whole rows; the histories, which lie three doubles a
+// pair, are (de)interleaved with two shuffles a component. The same operations in the same
+// order as the portable pass: the same bits (tested: FastKernel.EveryInstructionSetGivesTheSameBits).
 //
-// Compiled only inside a function for x86-64-v4 (fast_forces.h, run_v4): GCC's vector code
-// for Lanes8 is then AVX-512.
+// pair_loop_lanes is compiled for x86-64-v4 (its target attribute), so GCC's vector code for
+// Lanes8 in it and in what it inlines is AVX-512; fast_forces.h calls it where the CPU has it.
 #pragma once
 
 // GCC on x86-64 only (vector extension, target attribute); elsewhere the portable pass runs.
