@@ -11,8 +11,9 @@
 // pair, are (de)interleaved with two shuffles a component. The same operations in the same
 // order as the portable pass: the same bits (tested: FastKernel.EveryInstructionSetGivesTheSameBits).
 //
-// pair_loop_lanes is compiled for x86-64-v4 (its target attribute), so GCC's vector code for
-// Lanes8 in it and in what it inlines is AVX-512; fast_forces.h calls it where the CPU has it.
+// pair_loop_lanes is compiled for x86-64-v4 (its target attribute, or the build's own target
+// when that has AVX-512), so GCC's vector code for Lanes8 in it and in what it inlines is
+// AVX-512; fast_forces.h calls it where the CPU has it.
 #pragma once
 
 // GCC on x86-64 only (vector extension, target attribute); elsewhere the portable pass runs.
@@ -27,6 +28,14 @@
 #include "simulator/contact/lane_math.h"
 #include "simulator/kernel/pair_math.h"
 #include "simulator/kernel/pair_table.h"
+
+// For x86-64-v4 unless the build's own target has AVX-512 already: in a -march=native build the
+// attribute would take instructions away (the intrinsics would then fail to inline).
+#ifdef __AVX512F__
+#define SHEARSIM_LANES_TARGET
+#else
+#define SHEARSIM_LANES_TARGET __attribute__((target("arch=x86-64-v4")))
+#endif
 
 namespace sim {
 
@@ -49,7 +58,7 @@ __attribute__((always_inline)) inline Lanes8 gather8(const double* base, const s
 // x, y, z: each loaded whole (a masked load of 3 doubles, which never reads past the array),
 // then transposed with 11 shuffles. Measured (bench_paper, AMD EPYC with AVX-512): a CH step
 // took 0.62 of the reference kernel's time this way, 0.73 with AVX-512 gathers (vgatherdpd).
-__attribute__((always_inline, target("arch=x86-64-v4"))) inline void load_vec3x8(const double* v,
+__attribute__((always_inline)) SHEARSIM_LANES_TARGET inline void load_vec3x8(const double* v,
                                                                                 const std::uint32_t* s,
                                                                                 Lanes8& x, Lanes8& y, Lanes8& z) {
   typedef double D4 __attribute__((vector_size(32)));
@@ -118,7 +127,7 @@ __attribute__((always_inline)) inline void interleave3(const Lanes8 c[3], double
 // The pair pass over pairs [k0, k1) eight at a time; the remaining (k1 - k0) % 8 pairs go to
 // tail(k, k1), the portable loop. Arguments as pair_loop's.
 template <bool kTally, bool kPowerOne, class Law, class Tail>
-__attribute__((target("arch=x86-64-v4"))) void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list,
+SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list,
                                                                PairTable& pt, double dt_history, std::size_t k0,
                                                                std::size_t k1, const Tail& tail) {
   const double* x = flat(p.x);
