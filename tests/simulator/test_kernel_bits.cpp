@@ -171,7 +171,9 @@ TEST(FastKernel, EveryInstructionSetGivesTheSameBits) {
         if (k % 10 == 0) slid += e->tally.n_sliding;
       }
       // the cap must act (the eight-pair form skips its arithmetic where no pair slides)
-      if (model != "frictionless") EXPECT_GT(slid, 0);
+      if (model != "frictionless") {
+        EXPECT_GT(slid, 0);
+      }
       r.x = e->p.x;
       r.v = e->p.v;
       r.w = e->p.w;
