@@ -257,6 +257,63 @@ __attribute__((always_inline)) inline void kick_and_powers(Particles& p, std::si
   s.p_tang += ftv.dot(p.v[a]) + t.dot(p.w[a]);
 }
 
+// The statistics of the pairs [k0, k1) (one block's own pairs) into t: the clamped count, the
+// largest sqrt(delta R) and the largest overlap ratio with its pair. They are kept in
+// kStatLanes interleaved lanes (pair k0 + q in lane q mod kStatLanes) and combined at the end,
+// so that GCC makes vector code of them: taken one pair at a time, each was a chain of
+// dependent scalar operations. None of them depends on the order: the maxima are exact (a NaN
+// is never taken, as with a sequential `>`), the pair of the largest ratio is the first in
+// pair order that has it, the count is whole. The sliding energy, a sum whose rounding does
+// depend on the order, is summed per sphere in gather: in lanes here it would depend on where
+// the pairs apart sit in the list, so on the skin (TinyScene.TrajectoryDoesNotDependOnTheSkin),
+// and one sum over the block's pairs in order was a chain of dependent additions that took
+// about 8 % of a step.
+inline constexpr std::size_t kStatLanes = 8;
+__attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt, std::size_t k0, std::size_t k1,
+                                                            StepTally& t) {
+  const double* __restrict flags = pt.row(PairTable::kFlags);
+  const double* __restrict sq = pt.row(PairTable::kSqrtDr);
+  const double* __restrict ratio = pt.row(PairTable::kRatio);
+  // per lane: clamped count, largest sqrt(delta R), largest ratio and its pair
+  double clamped[kStatLanes] = {}, msq[kStatLanes] = {}, mr[kStatLanes] = {}, at[kStatLanes] = {};
+  std::size_t k = k0;
+  for (; k + kStatLanes <= k1; k += kStatLanes)
+    for (std::size_t q = 0; q < kStatLanes; ++q) {
+      const double r = ratio[k + q], s = sq[k + q];
+      clamped[q] += flags[k + q] >= 2.0 ? 1.0 : 0.0;  // flags: capped + 2 clamped
+      msq[q] = msq[q] < s ? s : msq[q];
+      const bool more = r > mr[q];
+      mr[q] = more ? r : mr[q];
+      at[q] = more ? static_cast<double>(k + q) : at[q];  // exact: pair counts are far below 2^53
+    }
+  for (std::size_t q = 0; k < k1; ++k, ++q) {
+    clamped[q] += flags[k] >= 2.0 ? 1.0 : 0.0;
+    msq[q] = msq[q] < sq[k] ? sq[k] : msq[q];
+    if (ratio[k] > mr[q]) {
+      mr[q] = ratio[k];
+      at[q] = static_cast<double>(k);
+    }
+  }
+  double n_cl = 0, best = t.max_overlap_ratio, best_at = -1.0;
+  for (std::size_t q = 0; q < kStatLanes; ++q) {
+    n_cl += clamped[q];
+    t.max_sqrt_dr = std::max(t.max_sqrt_dr, msq[q]);
+    // the largest ratio, and of equal ones the earliest pair (a tie with t's own value, which
+    // no pair here set, does not count: best_at is still -1 then)
+    if (mr[q] > best || (mr[q] == best && best_at >= 0.0 && at[q] < best_at)) {
+      best = mr[q];
+      best_at = at[q];
+    }
+  }
+  if (best_at >= 0.0) {
+    const auto kb = static_cast<std::size_t>(best_at);
+    t.max_overlap_ratio = best;
+    t.worst_i = pt.i[kb];
+    t.worst_j = pt.j[kb];
+  }
+  t.n_clamped += static_cast<std::int64_t>(n_cl);
+}
+
 // The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:
 // they are the wall loads), with kKick the second half-kick and the audit powers, and the
 // block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij).
@@ -267,9 +324,7 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   const double* rec = pt.records();
   constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   const double* sq = pt.row(PairTable::kSqrtDr);
-  const double* ratio = pt.row(PairTable::kRatio);
   const double* ef = pt.row(PairTable::kEFriction);
-  const double* flags = pt.row(PairTable::kFlags);
   const Vec3* xi = Law::has_history ? list.m_xi.data() : nullptr;
   const double h = 0.5 * dt;
   const std::size_t n_mob = p.n_mobile;
@@ -286,8 +341,10 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
     if (a < n_mob) {
       // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
       Lane4 fo = {}, to = {}, fdo = {}, fto = {};
+      double e_fric = 0;  // the sphere's share of the sliding energy: its own pairs, in order
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
         add_pair_forces<true, Law::has_history>(rec + kWidth * k, ra, fo, fdo, to, fto);
+        if constexpr (Law::has_history) e_fric += ef[k];
         if constexpr (kTally) {
           ssum += sq[k];
           if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
@@ -297,6 +354,7 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
       t += to;
       fdv += fdo;
       ftv += fto;
+      s.tally.e_friction += e_fric;
     }
     const Vec3 f3 = to_vec3(f), t3 = to_vec3(t), fd3 = to_vec3(fdv), ft3 = to_vec3(ftv);
     const double size2 = f3.squaredNorm() + t3.squaredNorm();
@@ -312,20 +370,8 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
     if constexpr (kTally) s_sum[a] = ssum;
     if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f3, t3, fd3, ft3, s);
   }
-  // the block's own pairs (i among its spheres: one contiguous range of pairs), in pair order
-  if (a0 < n_mob) {
-    const std::uint32_t k_end = list.m_begin[std::min(a1, n_mob)];
-    for (std::uint32_t k = list.m_begin[a0]; k < k_end; ++k) {
-      s.tally.e_friction += ef[k];
-      s.tally.n_clamped += static_cast<std::int64_t>(flags[k]) >> 1;
-      s.tally.max_sqrt_dr = std::max(s.tally.max_sqrt_dr, sq[k]);
-      if (ratio[k] > s.tally.max_overlap_ratio) {
-        s.tally.max_overlap_ratio = ratio[k];
-        s.tally.worst_i = pt.i[k];
-        s.tally.worst_j = pt.j[k];
-      }
-    }
-  }
+  // the block's own pairs (i among its spheres: one contiguous range of pairs)
+  if (a0 < n_mob) block_pair_stats(pt, list.m_begin[a0], list.m_begin[std::min(a1, n_mob)], s.tally);
   out = s;
 }
 

@@ -3,7 +3,9 @@
 // Vc equal to Coulomb through it. Against the reference kernel: test_kernel.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -199,4 +201,67 @@ TEST(FastKernel, EveryInstructionSetGivesTheSameBits) {
     EXPECT_NE(ref->p.x, runs[0].x);
   }
   if (!HasFailure()) clean_up(dir);
+}
+
+// The sphere pass's per-block pair statistics (block_pair_stats, in interleaved lanes) against
+// the plain rule one pair at a time: largest sqrt(delta R), largest overlap ratio and the first
+// pair that has it, the clamped count. Ranges of every length
+// 0..40 (full lane groups and tails), with ties of the largest ratio in different lanes, NaNs
+// (never taken) and a start value in the tally that no pair beats.
+TEST(FastKernel, BlockStatisticsFollowThePlainRule) {
+  const std::size_t n = 64;
+  PairTable pt;
+  pt.n_pairs = n;
+  pt.stride = n;
+  pt.out.assign(static_cast<std::size_t>(PairTable::kRows) * n, 0.0);
+  pt.i.resize(n);
+  pt.j.resize(n);
+  std::uint64_t seed = 12345;
+  auto uniform = [&]() {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    pt.i[k] = static_cast<std::uint32_t>(k / 3);
+    pt.j[k] = static_cast<std::uint32_t>(100 + k);
+    const bool touching = uniform() < 0.8;
+    pt.row(PairTable::kSqrtDr)[k] = touching ? uniform() : 0.0;
+    // ratios on a coarse grid, so that the largest one often occurs several times
+    pt.row(PairTable::kRatio)[k] = touching ? 0.01 * static_cast<double>(1 + static_cast<int>(4 * uniform())) : 0.0;
+    pt.row(PairTable::kFlags)[k] = touching ? static_cast<double>(static_cast<int>(4 * uniform())) : 0.0;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  pt.row(PairTable::kRatio)[7] = nan;
+  pt.row(PairTable::kSqrtDr)[13] = nan;
+  int ties = 0;
+  for (double start_ratio : {0.0, 0.035}) {
+    for (std::size_t k0 : {0u, 5u}) {
+      for (std::size_t len = 0; len <= 40; ++len) {
+        const std::size_t k1 = k0 + len;
+        StepTally plain, lanes;
+        plain.max_overlap_ratio = lanes.max_overlap_ratio = start_ratio;
+        int n_max = 0;
+        for (std::size_t k = k0; k < k1; ++k) {
+          plain.n_clamped += static_cast<std::int64_t>(pt.row(PairTable::kFlags)[k]) >> 1;
+          plain.max_sqrt_dr = std::max(plain.max_sqrt_dr, pt.row(PairTable::kSqrtDr)[k]);
+          if (pt.row(PairTable::kRatio)[k] > plain.max_overlap_ratio) {
+            plain.max_overlap_ratio = pt.row(PairTable::kRatio)[k];
+            plain.worst_i = pt.i[k];
+            plain.worst_j = pt.j[k];
+          }
+        }
+        for (std::size_t k = k0; k < k1; ++k) n_max += pt.row(PairTable::kRatio)[k] == plain.max_overlap_ratio;
+        ties += n_max > 1;
+        block_pair_stats(pt, k0, k1, lanes);
+        SCOPED_TRACE("pairs [" + std::to_string(k0) + ", " + std::to_string(k1) + "), start " +
+                     std::to_string(start_ratio));
+        EXPECT_EQ(lanes.max_sqrt_dr, plain.max_sqrt_dr);
+        EXPECT_EQ(lanes.max_overlap_ratio, plain.max_overlap_ratio);
+        EXPECT_EQ(lanes.worst_i, plain.worst_i);
+        EXPECT_EQ(lanes.worst_j, plain.worst_j);
+        EXPECT_EQ(lanes.n_clamped, plain.n_clamped);
+      }
+    }
+  }
+  EXPECT_GT(ties, 20);  // the first-pair rule was exercised
 }
