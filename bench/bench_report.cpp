@@ -108,21 +108,27 @@ std::string ratio_text(double us, const Row* base) { return base ? fixed3(us / b
 
 void print_table(const std::vector<Row>& rows) {
   const Row* ref = find_row(rows, "ours", "ch", "reference", 1);
-  std::printf("\n%-6s %-12s %-18s %4s %16s %13s %10s %8s %8s  %s\n", "code", "law", "kernel", "par", "us/particle-step",
-              "contacts/ptcl", "nbr builds", "/LAMMPS", "/ref-1t", "note");
+  std::printf("\n%-6s %-12s %-18s %4s %16s %13s %10s %8s %8s %7s  %s\n", "code", "law", "kernel", "par",
+              "us/particle-step", "contacts/ptcl", "nbr builds", "/LAMMPS", "/ref-1t", "/1-par", "note");
   for (const Row& r : rows) {
     const std::string contacts = std::isnan(r.contacts) ? "-" : fixed3(r.contacts);
     const std::string builds = r.builds < 0 ? "-" : std::to_string(r.builds);
     const std::string vs_lammps = r.code == "ours" ? ratio_text(r.us, lammps_row(rows, r.par)) : "-";
-    std::printf("%-6s %-12s %-18s %4d %16.4f %13s %10s %8s %8s  %s\n", r.code.c_str(), r.law.c_str(), r.kernel.c_str(),
-                r.par, r.us, contacts.c_str(), builds.c_str(), vs_lammps.c_str(), ratio_text(r.us, ref).c_str(),
-                r.note.c_str());
+    // the same code, law and kernel on one thread or rank
+    const Row* one = r.code == "ours" ? find_row(rows, "ours", r.law, r.kernel, 1) : lammps_row(rows, 1);
+    const std::string vs_one = r.par > 1 ? ratio_text(r.us, one) : "-";
+    std::printf("%-6s %-12s %-18s %4d %16.4f %13s %10s %8s %8s %7s  %s\n", r.code.c_str(), r.law.c_str(),
+                r.kernel.c_str(), r.par, r.us, contacts.c_str(), builds.c_str(), vs_lammps.c_str(),
+                ratio_text(r.us, ref).c_str(), vs_one.c_str(), r.note.c_str());
   }
   std::printf(
       "par: threads (ours) or MPI ranks (LAMMPS). us/particle-step: time / (steps x MOBILE spheres), for us and\n"
       "LAMMPS alike (LAMMPS's own count includes the wall spheres); fastest of the blocks.\n"
       "/LAMMPS: our time over LAMMPS's on as many ranks as our threads (< 1: we are faster).\n"
-      "/ref-1t: time over our reference kernel's, CH on 1 thread.\n");
+      "/ref-1t: time over our reference kernel's, CH on 1 thread.\n"
+      "/1-par: time over the same row's on 1 thread (ours) or 1 rank (LAMMPS); 0.5 would be perfect scaling\n"
+      "on 2. On a VM whose two CPUs the host sometimes places on shared resources, ours read either about\n"
+      "0.5 or about 0.75 (README, Speed): compare two-thread rows of runs with similar /1-par only.\n");
 }
 
 }  // namespace bench
