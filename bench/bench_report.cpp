@@ -128,7 +128,7 @@ void print_table(const std::vector<Row>& rows) {
       "/ref-1t: time over our reference kernel's, CH on 1 thread.\n"
       "/1-par: time over the same row's on 1 thread (ours) or 1 rank (LAMMPS); 0.5 would be perfect scaling\n"
       "on 2. On a VM whose two CPUs the host sometimes places on shared resources, ours read either about\n"
-      "0.5 or 0.75 to 0.8 (README, Speed): compare two-thread rows of runs with similar /1-par only.\n");
+      "0.5 or 0.7 to 0.8 (README, Speed): compare two-thread rows of runs with similar /1-par only.\n");
 }
 
 }  // namespace bench
