@@ -31,8 +31,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
+#include "simulator/contact/lane_math.h"
 #include "simulator/kernel/forces.h"
 #include "simulator/kernel/lanes.h"
 #include "simulator/kernel/pair_lanes.h"
@@ -259,9 +261,9 @@ __attribute__((always_inline)) inline void kick_and_powers(Particles& p, std::si
 
 // The statistics of the pairs [k0, k1) (one block's own pairs) into t: the clamped count, the
 // largest sqrt(delta R) and the largest overlap ratio with its pair. They are kept in
-// kStatLanes interleaved lanes (pair k0 + q in lane q mod kStatLanes) and combined at the end,
-// so that GCC makes vector code of them: taken one pair at a time, each was a chain of
-// dependent scalar operations. None of them depends on the order: the maxima are exact (a NaN
+// kStatLanes interleaved lanes (pair k0 + q in lane q mod kStatLanes), one vector each, and
+// combined at the end: taken one pair at a time, each was a chain of dependent scalar
+// operations. None of them depends on the order: the maxima are exact (a NaN
 // is never taken, as with a sequential `>`), the pair of the largest ratio is the first in
 // pair order that has it, the count is whole. The sliding energy, a sum whose rounding does
 // depend on the order, is summed per sphere in gather: in lanes here it would depend on where
@@ -274,18 +276,33 @@ __attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt,
   const double* __restrict flags = pt.row(PairTable::kFlags);
   const double* __restrict sq = pt.row(PairTable::kSqrtDr);
   const double* __restrict ratio = pt.row(PairTable::kRatio);
-  // per lane: clamped count, largest sqrt(delta R), largest ratio and its pair
-  double clamped[kStatLanes] = {}, msq[kStatLanes] = {}, mr[kStatLanes] = {}, at[kStatLanes] = {};
+  // per lane: clamped count, largest sqrt(delta R), largest ratio and its pair, in vectors of
+  // kStatLanes written with the vector extension. Left to itself, GCC made vector code of the
+  // count only and kept the maxima and the pair's index in scalar code with a branch a lane.
+  using contact::Lanes8;
+  using contact::select;
+  static_assert(kStatLanes == 8);
+  auto load = [](const double* q) __attribute__((always_inline)) {
+    Lanes8 v;
+    std::memcpy(&v, q, sizeof v);
+    return v;
+  };
+  const Lanes8 zero = {}, one = zero + 1.0, two = zero + 2.0;
+  Lanes8 vcl = zero, vsq = zero, vr = zero, vat = zero;
+  Lanes8 kv = Lanes8{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<double>(k0);  // exact: far below 2^53
   std::size_t k = k0;
-  for (; k + kStatLanes <= k1; k += kStatLanes)
-    for (std::size_t q = 0; q < kStatLanes; ++q) {
-      const double r = ratio[k + q], s = sq[k + q];
-      clamped[q] += flags[k + q] >= 2.0 ? 1.0 : 0.0;  // flags: capped + 2 clamped
-      msq[q] = msq[q] < s ? s : msq[q];
-      const bool more = r > mr[q];
-      mr[q] = more ? r : mr[q];
-      at[q] = more ? static_cast<double>(k + q) : at[q];  // exact: pair counts are far below 2^53
-    }
+  for (; k + kStatLanes <= k1; k += kStatLanes, kv += 8.0) {
+    const Lanes8 r = load(ratio + k), s = load(sq + k), fl = load(flags + k);
+    vcl += select(fl >= two, one, zero);  // flags: capped + 2 clamped
+    vsq = select(vsq < s, s, vsq);
+    vat = select(r > vr, kv, vat);  // (before vr moves: both compare with the old largest)
+    vr = select(r > vr, r, vr);
+  }
+  double clamped[kStatLanes], msq[kStatLanes], mr[kStatLanes], at[kStatLanes];
+  std::memcpy(clamped, &vcl, sizeof vcl);
+  std::memcpy(msq, &vsq, sizeof vsq);
+  std::memcpy(mr, &vr, sizeof vr);
+  std::memcpy(at, &vat, sizeof vat);
   for (std::size_t q = 0; k < k1; ++k, ++q) {
     clamped[q] += flags[k] >= 2.0 ? 1.0 : 0.0;
     msq[q] = msq[q] < sq[k] ? sq[k] : msq[q];
