@@ -36,6 +36,14 @@ void PairTable::build(const VerletList& list, const Particles& p, const Box& box
       if (-lx * qx != list.m_shift[k].x() || -ly * qy != list.m_shift[k].y())
         throw std::logic_error("pair table: a periodic shift is not a whole number of box spans");
     }
+  ri.resize(n_pairs);
+  rj.resize(n_pairs);
+  r_eff.resize(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k) {
+    ri[k] = p.radius[i[k]];
+    rj[k] = p.radius[j[k]];
+    r_eff[k] = ri[k] * rj[k] / (ri[k] + rj[k]);
+  }
   // incidence of the second spheres, by a counting sort that keeps pair order
   j_begin.assign(n + 1, 0);
   for (std::size_t k = 0; k < n_pairs; ++k) ++j_begin[j[k] + 1];

@@ -114,6 +114,7 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     in.dz = x[a + 2] - x[b + 2];
     in.ri = radius[pi[k]];
     in.rj = radius[pj[k]];
+    in.r_eff = in.ri * in.rj / (in.ri + in.rj);  // as the reference kernel's, and the table's r_eff
     in.vrx = v[a] - v[b];
     in.vry = v[a + 1] - v[b + 1];
     in.vrz = v[a + 2] - v[b + 2];

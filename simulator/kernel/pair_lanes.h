@@ -49,11 +49,6 @@ __attribute__((always_inline)) inline Lanes8 load8(const double* p) {
 }
 __attribute__((always_inline)) inline void store8(double* p, Lanes8 v) { std::memcpy(p, &v, sizeof v); }
 
-// base[s[l]] in lane l
-__attribute__((always_inline)) inline Lanes8 gather8(const double* base, const std::uint32_t* s) {
-  return Lanes8{base[s[0]], base[s[1]], base[s[2]], base[s[3]], base[s[4]], base[s[5]], base[s[6]], base[s[7]]};
-}
-
 // The 3-vectors v[s[0]] .. v[s[7]] of an array of them (x y z, 24 bytes each) as three lanes
 // x, y, z: each loaded whole (a masked load of 3 doubles, which never reads past the array),
 // then transposed with 11 shuffles. Measured (bench_paper, AMD EPYC with AVX-512): a CH step
@@ -133,7 +128,6 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
   const double* x = flat(p.x);
   const double* v = flat(p.v);
   const double* w = flat(p.w);
-  const double* radius = p.radius.data();
   const double m_lx = -pt.lx, m_ly = -pt.ly;
   const double* xi = Law::has_history ? flat(list.m_xi) : nullptr;
   double* xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
@@ -152,8 +146,9 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
     in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + k);
     in.dy = xa[1] - xb[1] + m_ly * to_lanes(pt.cy.data() + k);
     in.dz = xa[2] - xb[2];
-    in.ri = gather8(radius, si);
-    in.rj = gather8(radius, sj);
+    in.ri = load8(pt.ri.data() + k);
+    in.rj = load8(pt.rj.data() + k);
+    in.r_eff = load8(pt.r_eff.data() + k);
     in.vrx = va[0] - vb[0];
     in.vry = va[1] - vb[1];
     in.vrz = va[2] - vb[2];

@@ -15,7 +15,7 @@ namespace sim {
 // relative velocity v_i - v_j (m/s), the spins (rad/s) and the history before the step (m).
 template <class T>
 struct PairIn {
-  T dx, dy, dz, ri, rj, vrx, vry, vrz;
+  T dx, dy, dz, ri, rj, r_eff, vrx, vry, vrz;  // r_eff = R_i R_j / (R_i + R_j)
   T wa[3], wb[3], xi[3];  // laws with friction only
 };
 
@@ -61,8 +61,7 @@ __attribute__((always_inline)) inline void pair_math(const Law& law, const PairI
   const T inv_r = 1.0 / r;
   const T nx = in.dx * inv_r, ny = in.dy * inv_r, nz = in.dz * inv_r;
   const T delta = select(apart, zero, rs - r);
-  const T r_eff = in.ri * in.rj / rs;  // as the reference kernel's R_i R_j / (R_i + R_j)
-  const T sqrt_dr = contact::lane_sqrt(delta * r_eff);
+  const T sqrt_dr = contact::lane_sqrt(delta * in.r_eff);
   const T ddelta_dt = -(in.vrx * nx + in.vry * ny + in.vrz * nz);
   T f_el, clamped;
   const T f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);

@@ -19,6 +19,9 @@ struct PairTable {
   // same shift the list stores (-X0 round(dx / X0)), as two integers instead of two doubles.
   std::vector<std::int32_t> cx, cy;
   double lx = 0, ly = 0;
+  // The pair's radii and R_eff = R_i R_j / (R_i + R_j), for the AVX-512 pair pass: three
+  // vector loads instead of two gathers of radii and a division.
+  std::vector<double> ri, rj, r_eff;
   // The pairs in which sphere a is the second sphere: j_pairs[j_begin[a] .. j_begin[a+1]),
   // in increasing i (so in increasing pair index).
   std::vector<std::uint32_t> j_begin, j_pairs;
