@@ -105,7 +105,6 @@ class EngineImpl final : public Engine {
     const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
     const ThreadPlan& plan = this->plan(nt);
     m_moved.assign(nt, 0.0);
-    const double h = 0.5 * dt;
     // the walls' own motion first (as move_walls), then each thread moves its spheres: its
     // mobile ones, and the bottom wall's (thread 0) or the top wall's (last thread)
     walls.bottom_x += walls.bottom_vx * dt;
@@ -113,13 +112,7 @@ class EngineImpl final : public Engine {
     walls.top_z += walls.top_vz * dt;
     const std::size_t first_top = n_mob + p.n_bottom;
     pool.run_per_thread([&](std::size_t th) {
-      double moved = 0;
-      for (std::size_t a = plan.pair_begin[th]; a < plan.pair_begin[th + 1]; ++a) {
-        p.v[a] += (h * p.inv_mass[a]) * p.f[a];
-        p.x[a] += dt * p.v[a];
-        p.w[a] += (h * p.inv_inertia[a]) * p.t[a];
-        moved = std::max(moved, (p.x[a] - x0[a]).squaredNorm());
-      }
+      double moved = drift_isa(p, x0, plan.pair_begin[th], plan.pair_begin[th + 1], dt);
       auto move = [&](std::size_t a0, std::size_t a1, const Vec3& v, bool top) {
         for (std::size_t a = a0; a < a1; ++a) {
           p.v[a] = v;
