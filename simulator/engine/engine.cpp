@@ -146,20 +146,35 @@ class EngineImpl final : public Engine {
     const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
     const ThreadPlan& plan = &table == &m_table ? this->plan(nt) : m_spare_plan;
     if (&table != &m_table) m_spare_plan.build(pp, l, table, nt);
-    pool.run_per_thread([&](std::size_t th) {
-      const std::size_t k0 = l.m_begin[plan.pair_begin[th]], k1 = l.m_begin[plan.pair_begin[th + 1]];
-      pair_pass<kTally>(m_law, pp, l, table, dt_history, k0, k1);
-    }, kSlotPairs);
-    if constexpr (Law::has_history) l.m_xi.swap(table.xi_next);
     const std::size_t n = pp.size();
     m_blocks.resize((n + kSphereBlock - 1) / kSphereBlock);
     if constexpr (kTally) s_sum->resize(n);
     double* s_out = kTally ? s_sum->data() : nullptr;
+    auto sum_block = [&](std::size_t b) {
+      gather_isa<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
+                                m_blocks[b]);
+    };
+    // each thread's pairs, with its early blocks summed as soon as their pairs are done (in
+    // steps of 8 pairs from the thread's first, so that the eight-pair pass leaves a remainder
+    // at the end only); then the late blocks (ThreadPlan)
     pool.run_per_thread([&](std::size_t th) {
-      for (std::size_t b : plan.blocks[th])
-        gather_isa<kKick, kTally>(m_law, pp, l, table, dt, b * kSphereBlock, std::min(n, (b + 1) * kSphereBlock), s_out,
-                              m_blocks[b]);
+      const std::size_t k0 = l.m_begin[plan.pair_begin[th]], k1 = l.m_begin[plan.pair_begin[th + 1]];
+      std::size_t done = k0;
+      for (std::size_t b : plan.early[th]) {
+        const std::size_t need = l.m_begin[std::min(n, (b + 1) * kSphereBlock)];  // (mobile spheres only)
+        if (need > done) {
+          const std::size_t upto = std::min(k1, k0 + (need - k0 + 7) / 8 * 8);
+          pair_pass<kTally>(m_law, pp, l, table, dt_history, done, upto);
+          done = upto;
+        }
+        sum_block(b);
+      }
+      if (done < k1) pair_pass<kTally>(m_law, pp, l, table, dt_history, done, k1);
+    }, kSlotPairs);
+    pool.run_per_thread([&](std::size_t th) {
+      for (std::size_t b : plan.late[th]) sum_block(b);
     }, kSlotSpheres);
+    if constexpr (Law::has_history) l.m_xi.swap(table.xi_next);
     BlockSums sum;
     for (const BlockSums& b : m_blocks) add_block(sum, b);
     t = sum.tally;  // (the statistics of tally steps stay zero on the others)
@@ -185,15 +200,15 @@ class EngineImpl final : public Engine {
   static constexpr std::int64_t kRebalanceSteps = 1024;
   std::int64_t m_steps_since_plan = 0;
 
-  // Moves each thread's shares of the two passes' work towards its measured pace since the
-  // last plan: thread t did share[t] of a pass's work in its part_seconds, so its pace is
-  // share / seconds. Returns whether a share changed (paces more than 5 % apart).
+  // Moves each thread's share of the pairs (with their early blocks) towards its measured pace
+  // since the last plan: thread t did share[t] of the work in its part_seconds, so its pace is
+  // share / seconds. Returns whether a share changed (paces more than 5 % apart). The late
+  // blocks are cut into equal shares of their work (ThreadPlan::build).
   bool rebalance(std::size_t nt) {
     WorkerPool& pool = this->pool();
-    const bool moved_pairs = rebalance_one(m_plan.pair_share, pool.part_seconds(kSlotPairs), nt);
-    const bool moved_spheres = rebalance_one(m_plan.gather_share, pool.part_seconds(kSlotSpheres), nt);
+    const bool moved = rebalance_one(m_plan.pair_share, pool.part_seconds(kSlotPairs), nt);
     pool.reset_part_seconds();
-    return moved_pairs || moved_spheres;
+    return moved;
   }
   static bool rebalance_one(std::vector<double>& share, const std::vector<double>& sec, std::size_t nt) {
     if (share.size() != nt || sec.size() != nt) {
@@ -218,7 +233,7 @@ class EngineImpl final : public Engine {
     for (double& x : share) x /= norm;
     return true;
   }
-  // time slots of the pool: the drift and the pair pass (one split), the sphere pass
+  // time slots of the pool: the drift and the pair pass with the early blocks (one split), the late blocks
   static constexpr int kSlotPairs = 0, kSlotSpheres = 1;
 
   Law m_law;

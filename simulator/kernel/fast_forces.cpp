@@ -93,24 +93,42 @@ void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTab
   built_from = pt.built_from;
   const std::size_t n = p.size(), n_mob = p.n_mobile;
   const std::size_t n_blocks = (n + kSphereBlock - 1) / kSphereBlock;
-  const std::size_t n_mob_blocks = (n_mob + kSphereBlock - 1) / kSphereBlock;
   if (pair_share.size() != nt) pair_share.assign(nt, 1.0 / static_cast<double>(nt));
-  if (gather_share.size() != nt) gather_share.assign(nt, 1.0 / static_cast<double>(nt));
-  // pair pass and drift: per sphere, its own pairs (and its drift)
+  // pair pass and drift: per sphere, its own pairs (and its drift and its sums)
   std::vector<double> pair_cost(n_mob);
-  for (std::size_t a = 0; a < n_mob; ++a) pair_cost[a] = (list.m_begin[a + 1] - list.m_begin[a]) + 0.2;
-  pair_begin = cut_by_share(pair_cost, n_mob, 1, pair_share);
-  // sphere pass: per block of mobile spheres, its own and incident pairs (and its spheres)
-  std::vector<double> block_cost(n_mob_blocks, 0.0);
   for (std::size_t a = 0; a < n_mob; ++a)
-    block_cost[a / kSphereBlock] +=
-        (list.m_begin[a + 1] - list.m_begin[a]) + (pt.j_begin[a + 1] - pt.j_begin[a]) + 1.0;
-  const std::vector<std::size_t> block_begin = cut_by_share(block_cost, n_mob_blocks, 1, gather_share);
-  blocks.assign(nt, {});
+    pair_cost[a] = (list.m_begin[a + 1] - list.m_begin[a]) + 0.3 * (pt.j_begin[a + 1] - pt.j_begin[a]) + 0.5;
+  pair_begin = cut_by_share(pair_cost, n_mob, 1, pair_share);
+  std::vector<std::size_t> thread_of(n_mob, 0);
   for (std::size_t t = 0; t < nt; ++t)
-    for (std::size_t b = block_begin[t]; b < block_begin[t + 1]; ++b) blocks[t].push_back(b);
-  const std::size_t first_top = n_mob + p.n_bottom;
-  for (std::size_t b = n_mob_blocks; b < n_blocks; ++b) blocks[b * kSphereBlock < first_top ? 0 : nt - 1].push_back(b);
+    for (std::size_t a = pair_begin[t]; a < pair_begin[t + 1]; ++a) thread_of[a] = t;
+  early.assign(nt, {});
+  late.assign(nt, {});
+  std::vector<std::size_t> late_blocks;
+  std::vector<double> late_cost;
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    const std::size_t a0 = b * kSphereBlock, a1 = std::min(n, a0 + kSphereBlock);
+    // early: mobile spheres of one thread only, whose pairs as second sphere are all its own
+    bool is_early = a1 <= n_mob && thread_of[a0] == thread_of[a1 - 1];
+    for (std::size_t a = a0; is_early && a < a1; ++a)
+      if (pt.j_begin[a] < pt.j_begin[a + 1] && pt.i[pt.j_pairs[pt.j_begin[a]]] < pair_begin[thread_of[a0]])
+        is_early = false;
+    if (is_early) {
+      early[thread_of[a0]].push_back(b);
+      continue;
+    }
+    // a late block (walls included): its work, the same measure as the plan's
+    late_blocks.push_back(b);
+    double c = 0;
+    for (std::size_t a = a0; a < a1; ++a)
+      c += (pt.j_begin[a + 1] - pt.j_begin[a]) + (a < n_mob ? list.m_begin[a + 1] - list.m_begin[a] : 0) + 1.0;
+    late_cost.push_back(c);
+  }
+  // the late blocks, which any thread can do once all pairs are done: cut into equal shares
+  const std::vector<std::size_t> cut =
+      cut_by_share(late_cost, late_blocks.size(), 1, std::vector<double>(nt, 1.0 / static_cast<double>(nt)));
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t q = cut[t]; q < cut[t + 1]; ++q) late[t].push_back(late_blocks[q]);
 }
 
 }  // namespace sim

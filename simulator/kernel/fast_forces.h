@@ -57,20 +57,24 @@ struct BlockSums {
 inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in the sphere pass
 
 // Which spheres, pairs and blocks each thread does. Thread t drifts the mobile spheres
-// [pair_begin[t], pair_begin[t+1]) and computes their pairs (i, j) with i among them; in the
-// sphere pass it does blocks[t], contiguous blocks of mobile spheres around the same range,
-// plus the bottom wall's blocks (thread 0) or the top wall's (the last thread). Each split
-// is cut so that its pass's work (own pairs; own plus incident pairs) follows the shares,
-// which the engine moves towards each thread's measured pace per pass (the calling thread
-// also does a step's serial parts). With spheres numbered along z (generated scenes are),
-// a thread's pairs and spheres then mostly stay in its own core's cache. The plan never
-// changes results: sums are per block, whoever does the block.
+// [pair_begin[t], pair_begin[t+1]) and computes their pairs (i, j) with i among them, cut so
+// that the pairs follow pair_share, which the engine moves towards each thread's measured
+// pace. The sphere pass interleaves with the pair pass: a block of spheres all of whose pairs
+// have their first sphere in the thread's own range (early[t], in order) is summed as soon as
+// the thread has computed the pairs up to the block's last sphere's own ones, while their
+// records are still in the core's cache (pairs are ordered by first sphere, and a sphere's
+// pairs as second sphere have a lower first sphere). Summing it kicks its spheres, which no
+// pair still to come reads: a pair (i, j) with i < j computed later has i past the block, or
+// belongs to another thread and then the block would not be early. The other blocks
+// (late[t]: those with pairs from another thread's range, and those that hold wall spheres)
+// are summed after all pairs. The plan never changes results: the pairs are the same, and the
+// sums are per block, whoever does the block and whenever.
 struct ThreadPlan {
   std::size_t n_threads = 0;
   std::int64_t built_from = -1;  // PairTable::built_from it was made for
   std::vector<std::size_t> pair_begin;
-  std::vector<std::vector<std::size_t>> blocks;
-  std::vector<double> pair_share, gather_share;  // fractions of each pass's work (equal when empty)
+  std::vector<std::vector<std::size_t>> early, late;
+  std::vector<double> pair_share;  // fractions of the pairs' work (equal when empty)
   void build(const Particles& p, const VerletList& list, const PairTable& pt, std::size_t n_threads);
 };
 
@@ -343,7 +347,7 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   const double* sq = pt.row(PairTable::kSqrtDr);
   const double* ef = pt.row(PairTable::kEFriction);
-  const Vec3* xi = Law::has_history ? list.m_xi.data() : nullptr;
+  const Vec3* xi = Law::has_history ? pt.xi_next.data() : nullptr;  // the new histories (swapped in after the pass)
   const double h = 0.5 * dt;
   const std::size_t n_mob = p.n_mobile;
   for (std::size_t a = a0; a < a1; ++a) {
