@@ -161,7 +161,9 @@ class EngineImpl final : public Engine {
       const std::size_t k0 = l.m_begin[plan.pair_begin[th]], k1 = l.m_begin[plan.pair_begin[th + 1]];
       std::size_t done = k0;
       for (std::size_t b : plan.early[th]) {
-        const std::size_t need = l.m_begin[std::min(n, (b + 1) * kSphereBlock)];  // (mobile spheres only)
+        // the pairs up to the block's last sphere's own; for a block with wall spheres, all of them
+        const std::size_t a1 = std::min(n, (b + 1) * kSphereBlock);
+        const std::size_t need = a1 <= pp.n_mobile ? l.m_begin[a1] : k1;
         if (need > done) {
           const std::size_t upto = std::min(k1, k0 + (need - k0 + 7) / 8 * 8);
           pair_pass<kTally>(m_law, pp, l, table, dt_history, done, upto);

@@ -108,23 +108,27 @@ void ThreadPlan::build(const Particles& p, const VerletList& list, const PairTab
   std::vector<double> late_cost;
   for (std::size_t b = 0; b < n_blocks; ++b) {
     const std::size_t a0 = b * kSphereBlock, a1 = std::min(n, a0 + kSphereBlock);
-    // early: mobile spheres of one thread only, whose pairs as second sphere are all its own
-    bool is_early = a1 <= n_mob && thread_of[a0] == thread_of[a1 - 1];
-    for (std::size_t a = a0; is_early && a < a1; ++a)
-      if (pt.j_begin[a] < pt.j_begin[a + 1] && pt.i[pt.j_pairs[pt.j_begin[a]]] < pair_begin[thread_of[a0]])
-        is_early = false;
+    // early: every pair of the block's spheres (their own, and those in which they are the
+    // second sphere) has its first sphere in one thread's range
+    const std::size_t t = thread_of[a0 < n_mob ? a0 : pt.j_begin[a0] < pt.j_begin[a0 + 1] ? pt.i[pt.j_pairs[pt.j_begin[a0]]] : 0];
+    bool is_early = true;
+    for (std::size_t a = a0; is_early && a < a1; ++a) {
+      if (a < n_mob && thread_of[a] != t) is_early = false;
+      for (std::uint32_t u = pt.j_begin[a]; is_early && u < pt.j_begin[a + 1]; ++u)
+        if (thread_of[pt.i[pt.j_pairs[u]]] != t) is_early = false;
+    }
     if (is_early) {
-      early[thread_of[a0]].push_back(b);
+      early[t].push_back(b);
       continue;
     }
-    // a late block (walls included): its work, the same measure as the plan's
     late_blocks.push_back(b);
     double c = 0;
     for (std::size_t a = a0; a < a1; ++a)
       c += (pt.j_begin[a + 1] - pt.j_begin[a]) + (a < n_mob ? list.m_begin[a + 1] - list.m_begin[a] : 0) + 1.0;
     late_cost.push_back(c);
   }
-  // the late blocks, which any thread can do once all pairs are done: cut into equal shares
+  // the late blocks, which any thread can do once all pairs are done: cut in block order (the
+  // lower ones, nearer the lower threads' spheres, to the lower threads) into equal shares
   const std::vector<std::size_t> cut =
       cut_by_share(late_cost, late_blocks.size(), 1, std::vector<double>(nt, 1.0 / static_cast<double>(nt)));
   for (std::size_t t = 0; t < nt; ++t)

@@ -61,13 +61,13 @@ inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in
 // that the pairs follow pair_share, which the engine moves towards each thread's measured
 // pace. The sphere pass interleaves with the pair pass: a block of spheres all of whose pairs
 // have their first sphere in the thread's own range (early[t], in order) is summed as soon as
-// the thread has computed the pairs up to the block's last sphere's own ones, while their
-// records are still in the core's cache (pairs are ordered by first sphere, and a sphere's
-// pairs as second sphere have a lower first sphere). Summing it kicks its spheres, which no
-// pair still to come reads: a pair (i, j) with i < j computed later has i past the block, or
-// belongs to another thread and then the block would not be early. The other blocks
-// (late[t]: those with pairs from another thread's range, and those that hold wall spheres)
-// are summed after all pairs. The plan never changes results: the pairs are the same, and the
+// the thread has computed the pairs up to the block's last sphere's own ones (a block with
+// wall spheres: all its pairs), while their records are still in the core's cache (pairs are
+// ordered by first sphere, and a sphere's pairs as second sphere have a lower first sphere).
+// Summing it kicks its mobile spheres, which no pair still to come reads: a pair (i, j) with
+// i < j computed later has i past the block, or belongs to another thread and then the block
+// would not be early. The other blocks (late[t]: those with pairs from several threads'
+// ranges) are summed after all pairs, cut in block order into equal shares of their work. The plan never changes results: the pairs are the same, and the
 // sums are per block, whoever does the block and whenever.
 struct ThreadPlan {
   std::size_t n_threads = 0;
