@@ -422,6 +422,14 @@ __attribute__((always_inline)) inline double drift_spheres(Particles& p, const s
   const double* __restrict inv_m = p.inv_mass.data();
   const double* __restrict inv_i = p.inv_inertia.data();
   const double h = 0.5 * dt;
+  double lanes_most = 0;
+#ifdef SHEARSIM_KERNEL_LANES
+  if (kernel_isa() == KernelIsa::v4) {  // eight spheres at a time (pair_lanes.h), the rest below
+    std::size_t done = a0;
+    lanes_most = drift_lanes(x, v, w, f, t, x0, inv_m, inv_i, a0, a1, dt, done);
+    a0 = done;
+  }
+#endif
   for (std::size_t a = a0; a < a1; ++a) {
     const double sm = h * inv_m[a], si = h * inv_i[a];
     for (std::size_t c = 0; c < 3; ++c) {
@@ -446,7 +454,7 @@ __attribute__((always_inline)) inline double drift_spheres(Particles& p, const s
     const double d2 = (dx * dx + dy * dy) + dz * dz;
     most[q] = most[q] < d2 ? d2 : most[q];
   }
-  double moved = 0;
+  double moved = lanes_most;
   for (double m : most) moved = std::max(moved, m);
   return moved;
 }

@@ -176,6 +176,43 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
   if (k < k1) tail(k, k1);
 }
 
+// The drift (first half-kick and move) of mobile spheres [a0, a0 + 8 m) eight at a time, for
+// drift_spheres in fast_forces.h, which does the rest: the 24 doubles of eight spheres' x, v,
+// w, F and T as three vectors each, the per-sphere factors (dt/2)/m and (dt/2)/I spread over
+// their three components by a permutation, and the same operations on each component as the
+// scalar form. The squared displacement of each sphere, (dx^2 + dy^2) + dz^2, from the stored
+// new positions and x0 split into components (deinterleave3); its largest in lanes. Returns
+// the largest, and the end of the spheres done.
+SHEARSIM_LANES_TARGET inline double drift_lanes(double* x, double* v, double* w, const double* f, const double* t,
+                                                const double* x0, const double* inv_m, const double* inv_i,
+                                                std::size_t a0, std::size_t a1, double dt, std::size_t& done) {
+  const double h = 0.5 * dt;
+  const Mask8 spread[3] = {{0, 0, 0, 1, 1, 1, 2, 2}, {2, 3, 3, 3, 4, 4, 4, 5}, {5, 5, 6, 6, 6, 7, 7, 7}};
+  Lanes8 most = {};
+  std::size_t a = a0;
+  for (; a + 8 <= a1; a += 8) {
+    const std::size_t e = 3 * a;
+    const Lanes8 sm = h * load8(inv_m + a), si = h * load8(inv_i + a);
+    for (int q = 0; q < 3; ++q) {
+      const Lanes8 cm = __builtin_shuffle(sm, spread[q]), ci = __builtin_shuffle(si, spread[q]);
+      const Lanes8 vq = load8(v + e + 8 * q) + cm * load8(f + e + 8 * q);
+      store8(v + e + 8 * q, vq);
+      store8(x + e + 8 * q, load8(x + e + 8 * q) + dt * vq);
+      store8(w + e + 8 * q, load8(w + e + 8 * q) + ci * load8(t + e + 8 * q));
+    }
+    Lanes8 c[3], c0[3];
+    deinterleave3(x + e, c);
+    deinterleave3(x0 + e, c0);
+    const Lanes8 dx = c[0] - c0[0], dy = c[1] - c0[1], dz = c[2] - c0[2];
+    const Lanes8 d2 = (dx * dx + dy * dy) + dz * dz;
+    most = contact::select(most < d2, d2, most);
+  }
+  done = a;
+  double m = 0;
+  for (int l = 0; l < 8; ++l) m = m < most[l] ? most[l] : m;
+  return m;
+}
+
 }  // namespace sim
 
 #endif  // SHEARSIM_KERNEL_LANES
