@@ -20,6 +20,7 @@
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SHEARSIM_KERNEL_LANES 1
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -133,44 +134,65 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
   double* xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
   constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   double* rec = pt.records();
+  // In chunks of kChunk pairs, two loops: the geometry of all the chunk's pairs (positions,
+  // the sqrt, the division and the overlap's sqrt), kept in a buffer that stays in L1, then
+  // their response (velocities, spins, history, law, record). One loop doing both held too many
+  // instructions for the core to work on the next eight pairs while the long chain of
+  // dependent square roots and divisions of the current ones ran.
+  constexpr std::size_t kChunk = 64;
+  PairGeometry<Lanes8> geo[kChunk / 8];
   std::size_t k = k0;
-  for (; k + 8 <= k1; k += 8) {
-    const std::uint32_t* si = pt.i.data() + k;
-    const std::uint32_t* sj = pt.j.data() + k;
-    Lanes8 xa[3], xb[3], va[3], vb[3];
-    load_vec3x8(x, si, xa[0], xa[1], xa[2]);
-    load_vec3x8(x, sj, xb[0], xb[1], xb[2]);
-    load_vec3x8(v, si, va[0], va[1], va[2]);
-    load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
-    PairIn<Lanes8> in;
-    in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + k);
-    in.dy = xa[1] - xb[1] + m_ly * to_lanes(pt.cy.data() + k);
-    in.dz = xa[2] - xb[2];
-    in.ri = load8(pt.ri.data() + k);
-    in.rj = load8(pt.rj.data() + k);
-    in.r_eff = load8(pt.r_eff.data() + k);
-    in.vrx = va[0] - vb[0];
-    in.vry = va[1] - vb[1];
-    in.vrz = va[2] - vb[2];
-    if constexpr (Law::has_history) {
-      load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
-      load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
-      deinterleave3(xi + 3 * k, in.xi);
+  while (k + 8 <= k1) {
+    const std::size_t n_steps = std::min(kChunk, k1 - k) / 8;
+    for (std::size_t q = 0; q < n_steps; ++q) {
+      const std::size_t kq = k + 8 * q;
+      const std::uint32_t* si = pt.i.data() + kq;
+      const std::uint32_t* sj = pt.j.data() + kq;
+      Lanes8 xa[3], xb[3];
+      load_vec3x8(x, si, xa[0], xa[1], xa[2]);
+      load_vec3x8(x, sj, xb[0], xb[1], xb[2]);
+      PairIn<Lanes8> in;
+      in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + kq);
+      in.dy = xa[1] - xb[1] + m_ly * to_lanes(pt.cy.data() + kq);
+      in.dz = xa[2] - xb[2];
+      in.ri = load8(pt.ri.data() + kq);
+      in.rj = load8(pt.rj.data() + kq);
+      in.r_eff = load8(pt.r_eff.data() + kq);
+      Lanes8 ratio;
+      pair_geometry(in, geo[q], ratio);
+      store8(pt.row(PairTable::kRatio) + kq, ratio);
     }
-    PairOut<Lanes8> o;
-    pair_math<kPowerOne>(law, in, dt_history, o);
-    if constexpr (Law::has_history) interleave3(o.xi, xi_out + 3 * k);
-    for (std::size_t half = 0; half < kWidth; half += 8) {
-      transpose8(o.rec + half);
-      for (std::size_t q = 0; q < 8; ++q) store8(rec + kWidth * (k + q) + half, o.rec[half + q]);
-    }
-    store8(pt.row(PairTable::kSqrtDr) + k, o.sqrt_dr);
-    store8(pt.row(PairTable::kRatio) + k, o.ratio);
-    store8(pt.row(PairTable::kEFriction) + k, o.e_fric);
-    store8(pt.row(PairTable::kFlags) + k, o.flags);
-    if constexpr (kTally) {
-      store8(pt.row(PairTable::kMu) + k, o.mu);
-      store8(pt.row(PairTable::kDelta) + k, o.delta);
+    for (std::size_t q = 0; q < n_steps; ++q, k += 8) {
+      const std::uint32_t* si = pt.i.data() + k;
+      const std::uint32_t* sj = pt.j.data() + k;
+      Lanes8 va[3], vb[3];
+      load_vec3x8(v, si, va[0], va[1], va[2]);
+      load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
+      PairIn<Lanes8> in;
+      in.ri = load8(pt.ri.data() + k);
+      in.rj = load8(pt.rj.data() + k);
+      in.vrx = va[0] - vb[0];
+      in.vry = va[1] - vb[1];
+      in.vrz = va[2] - vb[2];
+      if constexpr (Law::has_history) {
+        load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
+        load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
+        deinterleave3(xi + 3 * k, in.xi);
+      }
+      PairOut<Lanes8> o;
+      pair_response<kPowerOne>(law, in, geo[q], dt_history, o);
+      if constexpr (Law::has_history) interleave3(o.xi, xi_out + 3 * k);
+      for (std::size_t half = 0; half < kWidth; half += 8) {
+        transpose8(o.rec + half);
+        for (std::size_t r = 0; r < 8; ++r) store8(rec + kWidth * (k + r) + half, o.rec[half + r]);
+      }
+      store8(pt.row(PairTable::kSqrtDr) + k, o.sqrt_dr);
+      store8(pt.row(PairTable::kEFriction) + k, o.e_fric);
+      store8(pt.row(PairTable::kFlags) + k, o.flags);
+      if constexpr (kTally) {
+        store8(pt.row(PairTable::kMu) + k, o.mu);
+        store8(pt.row(PairTable::kDelta) + k, o.delta);
+      }
     }
   }
   if (k < k1) tail(k, k1);

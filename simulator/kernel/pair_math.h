@@ -43,25 +43,46 @@ __attribute__((always_inline)) inline void slip_velocity(T nx, T ny, T nz, const
   vtz = vcz - vcn * nz;
 }
 
-// The pair's step without branches: contact test on squares, one sqrt and one division for
-// the normal, the law's normal and tangential parts. dt_history: dt in a step, 0 for the
-// set-up evaluation.
-template <bool kPowerOne, class Law, class T>
-__attribute__((always_inline)) inline void pair_math(const Law& law, const PairIn<T>& in, double dt_history,
-                                                     PairOut<T>& o) {
+// The geometry of a pair's step: the contact test on squares, one sqrt and one division for
+// the normal n (from j to i), the overlap and sqrt(delta R_eff). `apart` is 1 for a pair apart,
+// 0 otherwise (a number, not a mask: see lane_math.h); it is 0 for a non-finite position: such
+// a pair counts as touching, and its NaN reaches the sphere pass's finite check, as in the
+// reference kernel.
+template <class T>
+struct PairGeometry {
+  T nx, ny, nz, delta, sqrt_dr, apart;
+};
+template <class T>
+__attribute__((always_inline)) inline void pair_geometry(const PairIn<T>& in, PairGeometry<T>& g, T& ratio) {
   using contact::select;
   const T zero = contact::splat<T>(0.0);
   const T rsq = in.dx * in.dx + in.dy * in.dy + in.dz * in.dz;
   const T rs = in.ri + in.rj;
-  // "apart" is false for a non-finite position: such a pair counts as touching, and its NaN
-  // reaches the sphere pass's finite check, as in the reference kernel. (Selects by apart
-  // rather than by its negation: GCC 12 builds a negated 512-bit mask lane by lane.)
+  // (selects by apart rather than by its negation: GCC 12 builds a negated 512-bit mask lane
+  // by lane)
   const auto apart = rsq >= rs * rs;
   const T r = contact::lane_sqrt(rsq);
   const T inv_r = 1.0 / r;
-  const T nx = in.dx * inv_r, ny = in.dy * inv_r, nz = in.dz * inv_r;
-  const T delta = select(apart, zero, rs - r);
-  const T sqrt_dr = contact::lane_sqrt(delta * in.r_eff);
+  g.nx = in.dx * inv_r;
+  g.ny = in.dy * inv_r;
+  g.nz = in.dz * inv_r;
+  g.delta = select(apart, zero, rs - r);
+  g.sqrt_dr = contact::lane_sqrt(g.delta * in.r_eff);
+  g.apart = select(apart, contact::splat<T>(1.0), zero);
+  ratio = g.delta / select(in.ri < in.rj, in.ri, in.rj);
+}
+
+// The rest of the pair's step, from its geometry: the law's normal and tangential parts and
+// the record. Reads the velocities, spins, radii and history of `in`. dt_history: dt in a
+// step, 0 for the set-up evaluation.
+template <bool kPowerOne, class Law, class T>
+__attribute__((always_inline)) inline void pair_response(const Law& law, const PairIn<T>& in,
+                                                         const PairGeometry<T>& g, double dt_history,
+                                                         PairOut<T>& o) {
+  using contact::select;
+  const T zero = contact::splat<T>(0.0);
+  const auto apart = g.apart != zero;
+  const T nx = g.nx, ny = g.ny, nz = g.nz, delta = g.delta, sqrt_dr = g.sqrt_dr;
   const T ddelta_dt = -(in.vrx * nx + in.vry * ny + in.vrz * nz);
   T f_el, clamped;
   const T f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);
@@ -97,13 +118,21 @@ __attribute__((always_inline)) inline void pair_math(const Law& law, const PairI
     o.rec[15] = zero;
   }
   o.sqrt_dr = sqrt_dr;
-  o.ratio = delta / select(in.ri < in.rj, in.ri, in.rj);
   // e_fric is +0 already for a pair apart (its cap test, 0 > cap^2, is false, also for a NaN);
   // a select by `apart` on top would make GCC combine the two masks and build them lane by lane
   o.e_fric = e_fric;
   o.flags = select(apart, zero, capped + 2.0 * clamped);
   o.mu = select(apart, zero, mu);
   o.delta = delta;
+}
+
+// The pair's whole step without branches (geometry, then response).
+template <bool kPowerOne, class Law, class T>
+__attribute__((always_inline)) inline void pair_math(const Law& law, const PairIn<T>& in, double dt_history,
+                                                     PairOut<T>& o) {
+  PairGeometry<T> g;
+  pair_geometry(in, g, o.ratio);
+  pair_response<kPowerOne>(law, in, g, dt_history, o);
 }
 
 }  // namespace sim
