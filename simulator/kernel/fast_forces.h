@@ -104,7 +104,6 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
   double* __restrict rec = pt.records();
   double* __restrict o_sq = pt.row(PairTable::kSqrtDr);
   double* __restrict o_ratio = pt.row(PairTable::kRatio);
-  double* __restrict o_ef = pt.row(PairTable::kEFriction);
   double* __restrict o_flags = pt.row(PairTable::kFlags);
   double* __restrict o_mu = pt.row(PairTable::kMu);
   double* __restrict o_delta = pt.row(PairTable::kDelta);
@@ -138,7 +137,6 @@ __attribute__((always_inline)) inline void pair_loop(const Law& law, const Parti
     for (std::size_t f = 0; f < kWidth; ++f) rec[kWidth * k + f] = o.rec[f];
     o_sq[k] = o.sqrt_dr;
     o_ratio[k] = o.ratio;
-    o_ef[k] = o.e_fric;
     o_flags[k] = o.flags;
     if constexpr (kTally) {
       o_mu[k] = o.mu;
@@ -214,27 +212,17 @@ void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& 
     pair_pass_form<kTally, false>(law, p, list, pt, dt_history, k0, k1);
 }
 
-// Pair record r's force, damping force, torque and tangential force on one of its spheres (of
-// radius ra), in lanes (lanes.h): added for sphere i (kOnI), subtracted for sphere j, the
-// torque added for both.
+// Pair record r added to one of its spheres' sums, two 8-lane vectors (lanes.h): fd = [F | D],
+// added for sphere i (kOnI), subtracted for sphere j; ct = [t | F_T] += m [C | T] with m =
+// [R R R R 1 1 1 1] for i and [R R R R -1 -1 -1 -1] for j (R: the sphere's radius): the torque
+// R C added for both, T added for i and, as (-1) T, which is -T exactly, subtracted for j.
 template <bool kOnI, bool kHistory>
-__attribute__((always_inline)) inline void add_pair_forces(const double* r, double ra, Lane4& f, Lane4& fd, Lane4& t,
-                                                           Lane4& ftv) {
-  const Lane4 force = load_lanes(r + PairTable::kFx), damp = load_lanes(r + PairTable::kDx);
-  if constexpr (kOnI) {
-    f += force;
-    fd += damp;
-  } else {
-    f -= force;
-    fd -= damp;
-  }
-  if constexpr (kHistory) {
-    t += ra * load_lanes(r + PairTable::kCx);
-    if constexpr (kOnI)
-      ftv += load_lanes(r + PairTable::kTx);
-    else
-      ftv -= load_lanes(r + PairTable::kTx);
-  }
+__attribute__((always_inline)) inline void add_pair_record(const double* r, const Lanes8& m, Lanes8& fd, Lanes8& ct) {
+  if constexpr (kOnI)
+    fd += load8(r + PairTable::kFx);
+  else
+    fd -= load8(r + PairTable::kFx);
+  if constexpr (kHistory) ct += m * load8(r + PairTable::kCx);
 }
 
 // A touching pair's share of the statistics-step sums (pair k of the pass, i < j).
@@ -346,39 +334,36 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   const double* rec = pt.records();
   constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
   const double* sq = pt.row(PairTable::kSqrtDr);
-  const double* ef = pt.row(PairTable::kEFriction);
   const Vec3* xi = Law::has_history ? pt.xi_next.data() : nullptr;  // the new histories (swapped in after the pass)
   const double h = 0.5 * dt;
   const std::size_t n_mob = p.n_mobile;
   for (std::size_t a = a0; a < a1; ++a) {
     const double ra = p.radius[a];
+    const Lanes8 m_j = {ra, ra, ra, ra, -1.0, -1.0, -1.0, -1.0}, m_i = {ra, ra, ra, ra, 1.0, 1.0, 1.0, 1.0};
     // pairs (i, a), i < a: the forces on a are the opposites of those on i
-    Lane4 f = {}, t = {}, fdv = {}, ftv = {};
+    Lanes8 fd = {}, ct = {};
     double ssum = 0;
     for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
       const std::uint32_t k = pt.j_pairs[u];
-      add_pair_forces<false, Law::has_history>(rec + kWidth * k, ra, f, fdv, t, ftv);
+      add_pair_record<false, Law::has_history>(rec + kWidth * k, m_j, fd, ct);
       if constexpr (kTally) ssum += sq[k];
     }
     if (a < n_mob) {
-      // pairs (a, j), j > a, summed apart and then added, as the reference kernel does
-      Lane4 fo = {}, to = {}, fdo = {}, fto = {};
-      double e_fric = 0;  // the sphere's share of the sliding energy: its own pairs, in order
+      // pairs (a, j), j > a, summed apart and then added, as the reference kernel does; lane 7
+      // of cto sums the sliding energy of the sphere's own pairs, in order: its share
+      Lanes8 fdo = {}, cto = {};
       for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
-        add_pair_forces<true, Law::has_history>(rec + kWidth * k, ra, fo, fdo, to, fto);
-        if constexpr (Law::has_history) e_fric += ef[k];
+        add_pair_record<true, Law::has_history>(rec + kWidth * k, m_i, fdo, cto);
         if constexpr (kTally) {
           ssum += sq[k];
           if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
         }
       }
-      f += fo;
-      t += to;
-      fdv += fdo;
-      ftv += fto;
-      s.tally.e_friction += e_fric;
+      if constexpr (Law::has_history) s.tally.e_friction += cto[7];
+      fd += fdo;
+      ct += cto;
     }
-    const Vec3 f3 = to_vec3(f), t3 = to_vec3(t), fd3 = to_vec3(fdv), ft3 = to_vec3(ftv);
+    const Vec3 f3(fd[0], fd[1], fd[2]), fd3(fd[4], fd[5], fd[6]), t3(ct[0], ct[1], ct[2]), ft3(ct[4], ct[5], ct[6]);
     const double size2 = f3.squaredNorm() + t3.squaredNorm();
     const bool ok = std::isfinite(size2);
     if (!ok && s.finite) {
@@ -397,7 +382,7 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   out = s;
 }
 
-// The sphere pass for the instruction set in use (its lanes are one AVX register).
+// The sphere pass for the instruction set in use (its lanes are one AVX-512 register).
 template <bool kKick, bool kTally, class Law>
 void gather_isa(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
                 std::size_t a1, double* s_sum, BlockSums& out) {

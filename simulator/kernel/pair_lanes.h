@@ -27,6 +27,7 @@
 #include <immintrin.h>
 
 #include "simulator/contact/lane_math.h"
+#include "simulator/kernel/lanes.h"
 #include "simulator/kernel/pair_math.h"
 #include "simulator/kernel/pair_table.h"
 
@@ -39,16 +40,6 @@
 #endif
 
 namespace sim {
-
-using contact::Lanes8;
-using contact::Mask8;
-
-__attribute__((always_inline)) inline Lanes8 load8(const double* p) {
-  Lanes8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-__attribute__((always_inline)) inline void store8(double* p, Lanes8 v) { std::memcpy(p, &v, sizeof v); }
 
 // The 3-vectors v[s[0]] .. v[s[7]] of an array of them (x y z, 24 bytes each) as three lanes
 // x, y, z: each loaded whole (a masked load of 3 doubles, which never reads past the array),
@@ -187,7 +178,6 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
         for (std::size_t r = 0; r < 8; ++r) store8(rec + kWidth * (k + r) + half, o.rec[half + r]);
       }
       store8(pt.row(PairTable::kSqrtDr) + k, o.sqrt_dr);
-      store8(pt.row(PairTable::kEFriction) + k, o.e_fric);
       store8(pt.row(PairTable::kFlags) + k, o.flags);
       if constexpr (kTally) {
         store8(pt.row(PairTable::kMu) + k, o.mu);

@@ -25,7 +25,7 @@ template <class T>
 struct PairOut {
   T rec[16];
   T xi[3];
-  T sqrt_dr, ratio, e_fric, flags, mu, delta;
+  T sqrt_dr, ratio, flags, mu, delta;
 };
 
 // v_c = v_r - (R_i w_i + R_j w_j) x n,  v_T = v_c - (v_c . n) n.
@@ -115,12 +115,13 @@ __attribute__((always_inline)) inline void pair_response(const Law& law, const P
     o.rec[12] = select(apart, zero, ftx);
     o.rec[13] = select(apart, zero, fty);
     o.rec[14] = select(apart, zero, ftz);
-    o.rec[15] = zero;
+    // lane 3 of T: the sliding energy, which the sphere pass sums over the first sphere's own
+    // pairs with their T (that lane of a sum is read for nothing else)
+    o.rec[15] = e_fric;
   }
   o.sqrt_dr = sqrt_dr;
-  // e_fric is +0 already for a pair apart (its cap test, 0 > cap^2, is false, also for a NaN);
-  // a select by `apart` on top would make GCC combine the two masks and build them lane by lane
-  o.e_fric = e_fric;
+  // (e_fric is +0 already for a pair apart: its cap test, 0 > cap^2, is false, also for a NaN;
+  // a select by `apart` on top would make GCC combine the two masks and build them lane by lane)
   o.flags = select(apart, zero, capped + 2.0 * clamped);
   o.mu = select(apart, zero, mu);
   o.delta = delta;

@@ -36,7 +36,8 @@ struct PairTable {
   //   D  = F_d n            its damping part (lane 3: F_d),
   //   C  = -(n x F_T)       the torque on i per metre of lever arm (the torque on a sphere of
   //                         radius R is R C for i and j alike; lane 3: 0),
-  //   T  = F_T              the tangential force on i (lane 3: 0).
+  //   T  = F_T              the tangential force on i (lane 3: the energy dissipated by
+  //                         sliding this step, J).
   // n is the unit normal from j to i, F_N the normal force on i along n (damping included),
   // F_d its damping part. Without friction a record is F and D only. Lane 3 of a group is
   // summed with the rest and never read from a sum.
@@ -51,7 +52,6 @@ struct PairTable {
   enum Row {
     kSqrtDr,     // sqrt(delta R_ij), m; > 0 exactly when the pair touches
     kRatio,      // delta / min(R_i, R_j)
-    kEFriction,  // energy dissipated by sliding this step, J
     kFlags,      // 1 when the Coulomb cap acted, + 2 when limit_damping clamped F_N
     kMu,         // friction coefficient used (statistics steps only)
     kDelta,      // overlap, m (statistics steps only)
