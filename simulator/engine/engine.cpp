@@ -8,6 +8,7 @@
 
 #include "simulator/contact/scenes.h"
 #include "simulator/integrate/velocity_verlet.h"
+#include "simulator/kernel/drift.h"
 #include "simulator/kernel/fast_forces.h"
 #include "simulator/core/text.h"
 

@@ -17,9 +17,10 @@
 //
 // Sphere pass (gather). Each sphere adds up its own pairs in a fixed order: first those where
 // it is the second sphere j (in increasing i), then those where it is the first sphere i (in
-// increasing j), the same order as the reference kernel's scatter; then, in the same loop, the
-// second half-kick of velocity Verlet, the energy audit's powers at the full-step velocities,
-// the per-step statistics and the finite check. Per-sphere sums over pairs that do not touch
+// increasing j), the same order as the reference kernel's scatter, in two 8-lane vectors of
+// half records ([F | D] and [t | F_T]); then, eight spheres at a time in lanes of spheres, the
+// second half-kick of velocity Verlet, the energy audit's powers at the full-step velocities
+// and the finite check, and the per-step statistics. Per-sphere sums over pairs that do not touch
 // add exact zeros, so they do not depend on the skin either. Sums over spheres are kept per
 // fixed block of kSphereBlock spheres and combined in block order: they depend on the sphere
 // count only, never on the thread count, the skin or the list.
@@ -272,20 +273,14 @@ __attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt,
   // per lane: clamped count, largest sqrt(delta R), largest ratio and its pair, in vectors of
   // kStatLanes written with the vector extension. Left to itself, GCC made vector code of the
   // count only and kept the maxima and the pair's index in scalar code with a branch a lane.
-  using contact::Lanes8;
   using contact::select;
   static_assert(kStatLanes == 8);
-  auto load = [](const double* q) __attribute__((always_inline)) {
-    Lanes8 v;
-    std::memcpy(&v, q, sizeof v);
-    return v;
-  };
   const Lanes8 zero = {}, one = zero + 1.0, two = zero + 2.0;
   Lanes8 vcl = zero, vsq = zero, vr = zero, vat = zero;
   Lanes8 kv = Lanes8{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<double>(k0);  // exact: far below 2^53
   std::size_t k = k0;
   for (; k + kStatLanes <= k1; k += kStatLanes, kv += 8.0) {
-    const Lanes8 r = load(ratio + k), s = load(sq + k), fl = load(flags + k);
+    const Lanes8 r = load8(ratio + k), s = load8(sq + k), fl = load8(flags + k);
     vcl += select(fl >= two, one, zero);  // flags: capped + 2 clamped
     vsq = select(vsq < s, s, vsq);
     vat = select(r > vr, kv, vat);  // (before vr moves: both compare with the old largest)
@@ -324,9 +319,77 @@ __attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt,
   t.n_clamped += static_cast<std::int64_t>(n_cl);
 }
 
+// The end of sphere a's sums fd = [F | D] and ct = [t | F_T] (add_pair_record): stored as its
+// forces and torque, with kKick the second half-kick and the powers, and the finite check.
+template <bool kKick>
+__attribute__((always_inline)) inline void finish_sphere(Particles& p, std::size_t a, double h, const Lanes8& fd,
+                                                         const Lanes8& ct, BlockSums& s) {
+  const Vec3 f3(fd[0], fd[1], fd[2]), fd3(fd[4], fd[5], fd[6]), t3(ct[0], ct[1], ct[2]), ft3(ct[4], ct[5], ct[6]);
+  const double size2 = f3.squaredNorm() + t3.squaredNorm();
+  const bool ok = std::isfinite(size2);
+  if (!ok && s.finite) {
+    s.finite = false;
+    s.first_bad = static_cast<std::uint32_t>(a);
+  }
+  p.f[a] = f3;
+  p.t[a] = t3;
+  p.f_damp[a] = fd3;
+  p.f_tang[a] = ft3;
+  if constexpr (kKick) kick_and_powers(p, a, a < p.n_mobile && ok, h, f3, t3, fd3, ft3, s);
+}
+
+// finish_sphere for the eight spheres a0 .. a0 + 7 at once, in lanes of spheres: the same
+// operations on each, the stores as whole vectors (interleave3), and the powers added to the
+// block's sums sphere by sphere in order.
+template <bool kKick>
+__attribute__((always_inline)) inline void finish_eight(Particles& p, std::size_t a0, double h, Lanes8 fd[8],
+                                                        Lanes8 ct[8], BlockSums& s) {
+  using contact::select;
+  transpose8(fd);  // fd[c]: component c of the eight spheres' [F | D]
+  transpose8(ct);
+  const Lanes8 f[3] = {fd[0], fd[1], fd[2]}, d[3] = {fd[4], fd[5], fd[6]};
+  const Lanes8 t[3] = {ct[0], ct[1], ct[2]}, ft[3] = {ct[4], ct[5], ct[6]};
+  const std::size_t e = 3 * a0;
+  interleave3(f, flat(p.f) + e);
+  interleave3(t, flat(p.t) + e);
+  interleave3(d, flat(p.f_damp) + e);
+  interleave3(ft, flat(p.f_tang) + e);
+  const Lanes8 size2 = ((f[0] * f[0] + f[1] * f[1]) + f[2] * f[2]) + ((t[0] * t[0] + t[1] * t[1]) + t[2] * t[2]);
+  const Lanes8 finite = select(contact::lane_abs(size2) <= 1.7976931348623157e308, contact::splat<Lanes8>(1.0),
+                               contact::splat<Lanes8>(0.0));  // 0 for an infinity or a NaN
+  for (std::size_t l = 0; l < 8; ++l)
+    if (finite[l] == 0.0 && s.finite) {
+      s.finite = false;
+      s.first_bad = static_cast<std::uint32_t>(a0 + l);
+    }
+  if constexpr (kKick) {
+    Lanes8 v[3], w[3];
+    deinterleave3(flat(p.v) + e, v);
+    deinterleave3(flat(p.w) + e, w);
+    const Lanes8 sm = h * load8(p.inv_mass.data() + a0), si = h * load8(p.inv_inertia.data() + a0);
+    // kicked: mobile, with finite forces (lanes past n_mobile: the walls, never kicked)
+    const Lanes8 lane = Lanes8{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<double>(a0);
+    const Lanes8 kick = select(lane < static_cast<double>(p.n_mobile), finite, contact::splat<Lanes8>(0.0));
+    for (int c = 0; c < 3; ++c) {
+      v[c] = select(kick != 0.0, v[c] + sm * f[c], v[c]);
+      w[c] = select(kick != 0.0, w[c] + si * t[c], w[c]);
+    }
+    interleave3(v, flat(p.v) + e);
+    interleave3(w, flat(p.w) + e);
+    const Lanes8 p_d = (d[0] * v[0] + d[1] * v[1]) + d[2] * v[2];
+    const Lanes8 p_t = ((ft[0] * v[0] + ft[1] * v[1]) + ft[2] * v[2]) + ((t[0] * w[0] + t[1] * w[1]) + t[2] * w[2]);
+    for (std::size_t l = 0; l < 8; ++l) {
+      s.p_damp += p_d[l];
+      s.p_tang += p_t[l];
+    }
+  }
+}
+
 // The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:
 // they are the wall loads), with kKick the second half-kick and the audit powers, and the
-// block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij).
+// block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij). The
+// sums are made sphere by sphere and ended eight spheres at a time (finish_eight); a block
+// whose sphere count is not a multiple of eight ends its last ones one by one.
 template <bool kKick, bool kTally, class Law>
 __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
             std::size_t a1, double* s_sum, BlockSums& out) {
@@ -337,45 +400,43 @@ __attribute__((always_inline)) inline void gather(const Law& law, Particles& p, 
   const Vec3* xi = Law::has_history ? pt.xi_next.data() : nullptr;  // the new histories (swapped in after the pass)
   const double h = 0.5 * dt;
   const std::size_t n_mob = p.n_mobile;
-  for (std::size_t a = a0; a < a1; ++a) {
-    const double ra = p.radius[a];
-    const Lanes8 m_j = {ra, ra, ra, ra, -1.0, -1.0, -1.0, -1.0}, m_i = {ra, ra, ra, ra, 1.0, 1.0, 1.0, 1.0};
-    // pairs (i, a), i < a: the forces on a are the opposites of those on i
-    Lanes8 fd = {}, ct = {};
-    double ssum = 0;
-    for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
-      const std::uint32_t k = pt.j_pairs[u];
-      add_pair_record<false, Law::has_history>(rec + kWidth * k, m_j, fd, ct);
-      if constexpr (kTally) ssum += sq[k];
-    }
-    if (a < n_mob) {
-      // pairs (a, j), j > a, summed apart and then added, as the reference kernel does; lane 7
-      // of cto sums the sliding energy of the sphere's own pairs, in order: its share
-      Lanes8 fdo = {}, cto = {};
-      for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
-        add_pair_record<true, Law::has_history>(rec + kWidth * k, m_i, fdo, cto);
-        if constexpr (kTally) {
-          ssum += sq[k];
-          if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
-        }
+  Lanes8 group_fd[8], group_ct[8];
+  for (std::size_t g0 = a0; g0 < a1; g0 += 8) {
+    const std::size_t g1 = std::min(a1, g0 + 8);
+    for (std::size_t a = g0; a < g1; ++a) {
+      const double ra = p.radius[a];
+      const Lanes8 m_j = {ra, ra, ra, ra, -1.0, -1.0, -1.0, -1.0}, m_i = {ra, ra, ra, ra, 1.0, 1.0, 1.0, 1.0};
+      // pairs (i, a), i < a: the forces on a are the opposites of those on i
+      Lanes8 fd = {}, ct = {};
+      double ssum = 0;
+      for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
+        const std::uint32_t k = pt.j_pairs[u];
+        add_pair_record<false, Law::has_history>(rec + kWidth * k, m_j, fd, ct);
+        if constexpr (kTally) ssum += sq[k];
       }
-      if constexpr (Law::has_history) s.tally.e_friction += cto[7];
-      fd += fdo;
-      ct += cto;
+      if (a < n_mob) {
+        // pairs (a, j), j > a, summed apart and then added, as the reference kernel does; lane 7
+        // of cto sums the sliding energy of the sphere's own pairs, in order: its share
+        Lanes8 fdo = {}, cto = {};
+        for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
+          add_pair_record<true, Law::has_history>(rec + kWidth * k, m_i, fdo, cto);
+          if constexpr (kTally) {
+            ssum += sq[k];
+            if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
+          }
+        }
+        if constexpr (Law::has_history) s.tally.e_friction += cto[7];
+        fd += fdo;
+        ct += cto;
+      }
+      if constexpr (kTally) s_sum[a] = ssum;
+      group_fd[a - g0] = fd;
+      group_ct[a - g0] = ct;
     }
-    const Vec3 f3(fd[0], fd[1], fd[2]), fd3(fd[4], fd[5], fd[6]), t3(ct[0], ct[1], ct[2]), ft3(ct[4], ct[5], ct[6]);
-    const double size2 = f3.squaredNorm() + t3.squaredNorm();
-    const bool ok = std::isfinite(size2);
-    if (!ok && s.finite) {
-      s.finite = false;
-      s.first_bad = static_cast<std::uint32_t>(a);
-    }
-    p.f[a] = f3;
-    p.t[a] = t3;
-    p.f_damp[a] = fd3;
-    p.f_tang[a] = ft3;
-    if constexpr (kTally) s_sum[a] = ssum;
-    if constexpr (kKick) kick_and_powers(p, a, a < n_mob && ok, h, f3, t3, fd3, ft3, s);
+    if (g1 - g0 == 8)
+      finish_eight<kKick>(p, g0, h, group_fd, group_ct, s);
+    else
+      for (std::size_t a = g0; a < g1; ++a) finish_sphere<kKick>(p, a, h, group_fd[a - g0], group_ct[a - g0], s);
   }
   // the block's own pairs (i among its spheres: one contiguous range of pairs)
   if (a0 < n_mob) block_pair_stats(pt, list.m_begin[a0], list.m_begin[std::min(a1, n_mob)], s.tally);
@@ -389,66 +450,6 @@ void gather_isa(const Law& law, Particles& p, const VerletList& list, const Pair
   run_on_kernel_isa([&]() __attribute__((always_inline)) {
     gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
   });
-}
-
-// The first half-kick and drift of the mobile spheres [a0, a1) (velocity Verlet: v += (dt/2)
-// F/m, x += dt v, w += (dt/2) T/I, the same operations as Eigen's on Vec3), and the largest
-// squared displacement since x0 (the list's build): the loops run on flat arrays that GCC
-// makes vector code of, the largest in kStatLanes lanes (exact in any order; a NaN is never
-// taken, as with std::max).
-__attribute__((always_inline)) inline double drift_spheres(Particles& p, const std::vector<Vec3>& x0_at_build,
-                                                           std::size_t a0, std::size_t a1, double dt) {
-  double* __restrict x = flat(p.x);
-  double* __restrict v = flat(p.v);
-  double* __restrict w = flat(p.w);
-  const double* __restrict f = flat(p.f);
-  const double* __restrict t = flat(p.t);
-  const double* __restrict x0 = flat(x0_at_build);
-  const double* __restrict inv_m = p.inv_mass.data();
-  const double* __restrict inv_i = p.inv_inertia.data();
-  const double h = 0.5 * dt;
-  double lanes_most = 0;
-#ifdef SHEARSIM_KERNEL_LANES
-  if (kernel_isa() == KernelIsa::v4) {  // eight spheres at a time (pair_lanes.h), the rest below
-    std::size_t done = a0;
-    lanes_most = drift_lanes(x, v, w, f, t, x0, inv_m, inv_i, a0, a1, dt, done);
-    a0 = done;
-  }
-#endif
-  for (std::size_t a = a0; a < a1; ++a) {
-    const double sm = h * inv_m[a], si = h * inv_i[a];
-    for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t e = 3 * a + c;
-      v[e] += sm * f[e];
-      x[e] += dt * v[e];
-      w[e] += si * t[e];
-    }
-  }
-  double most[kStatLanes] = {};
-  std::size_t a = a0;
-  for (; a + kStatLanes <= a1; a += kStatLanes)
-    for (std::size_t q = 0; q < kStatLanes; ++q) {
-      const std::size_t e = 3 * (a + q);
-      const double dx = x[e] - x0[e], dy = x[e + 1] - x0[e + 1], dz = x[e + 2] - x0[e + 2];
-      const double d2 = (dx * dx + dy * dy) + dz * dz;  // as Eigen's squaredNorm
-      most[q] = most[q] < d2 ? d2 : most[q];
-    }
-  for (std::size_t q = 0; a < a1; ++a, ++q) {
-    const std::size_t e = 3 * a;
-    const double dx = x[e] - x0[e], dy = x[e + 1] - x0[e + 1], dz = x[e + 2] - x0[e + 2];
-    const double d2 = (dx * dx + dy * dy) + dz * dz;
-    most[q] = most[q] < d2 ? d2 : most[q];
-  }
-  double moved = lanes_most;
-  for (double m : most) moved = std::max(moved, m);
-  return moved;
-}
-
-// drift_spheres for the instruction set in use.
-inline double drift_isa(Particles& p, const std::vector<Vec3>& x0, std::size_t a0, std::size_t a1, double dt) {
-  double moved = 0;
-  run_on_kernel_isa([&]() __attribute__((always_inline)) { moved = drift_spheres(p, x0, a0, a1, dt); });
-  return moved;
 }
 
 // Block sums combined in block order.
