@@ -10,6 +10,7 @@
 #include "simulator/integrate/velocity_verlet.h"
 #include "simulator/kernel/drift.h"
 #include "simulator/kernel/fast_forces.h"
+#include "simulator/kernel/sphere_pass.h"
 #include "simulator/core/text.h"
 
 namespace sim {

@@ -15,12 +15,11 @@
 // checks, from GCC's report, that the loop is vector code for every law (small changes, such
 // as passing an array as a pointer, can keep GCC from it).
 //
-// Sphere pass (gather). Each sphere adds up its own pairs in a fixed order: first those where
-// it is the second sphere j (in increasing i), then those where it is the first sphere i (in
-// increasing j), the same order as the reference kernel's scatter, in two 8-lane vectors of
-// half records ([F | D] and [t | F_T]); then, eight spheres at a time in lanes of spheres, the
-// second half-kick of velocity Verlet, the energy audit's powers at the full-step velocities
-// and the finite check, and the per-step statistics. Per-sphere sums over pairs that do not touch
+// Sphere pass (gather, sphere_pass.h). Each sphere adds up its own pairs in a fixed order:
+// first those where it is the second sphere j (in increasing i), then those where it is the
+// first sphere i (in increasing j), the same order as the reference kernel's scatter; then the
+// second half-kick of velocity Verlet, the energy audit's powers at the full-step velocities,
+// the finite check and the per-step statistics. Per-sphere sums over pairs that do not touch
 // add exact zeros, so they do not depend on the skin either. Sums over spheres are kept per
 // fixed block of kSphereBlock spheres and combined in block order: they depend on the sphere
 // count only, never on the thread count, the skin or the list.
@@ -37,7 +36,6 @@
 
 #include "simulator/contact/lane_math.h"
 #include "simulator/kernel/forces.h"
-#include "simulator/kernel/lanes.h"
 #include "simulator/kernel/pair_lanes.h"
 #include "simulator/kernel/pair_math.h"
 #include "simulator/kernel/pair_table.h"
@@ -56,6 +54,7 @@ struct BlockSums {
 };
 
 inline constexpr std::size_t kSphereBlock = 32;  // spheres per block of sums in the sphere pass
+inline constexpr std::size_t kStatLanes = 8;     // lanes of the exact maxima (block statistics, drift)
 
 // Which spheres, pairs and blocks each thread does. Thread t drifts the mobile spheres
 // [pair_begin[t], pair_begin[t+1]) and computes their pairs (i, j) with i among them, cut so
@@ -211,245 +210,6 @@ void pair_pass(const Law& law, const Particles& p, VerletList& list, PairTable& 
     pair_pass_form<kTally, true>(law, p, list, pt, dt_history, k0, k1);
   else
     pair_pass_form<kTally, false>(law, p, list, pt, dt_history, k0, k1);
-}
-
-// Pair record r added to one of its spheres' sums, two 8-lane vectors (lanes.h): fd = [F | D],
-// added for sphere i (kOnI), subtracted for sphere j; ct = [t | F_T] += m [C | T] with m =
-// [R R R R 1 1 1 1] for i and [R R R R -1 -1 -1 -1] for j (R: the sphere's radius): the torque
-// R C added for both, T added for i and, as (-1) T, which is -T exactly, subtracted for j.
-template <bool kOnI, bool kHistory>
-__attribute__((always_inline)) inline void add_pair_record(const double* r, const Lanes8& m, Lanes8& fd, Lanes8& ct) {
-  if constexpr (kOnI)
-    fd += load8(r + PairTable::kFx);
-  else
-    fd -= load8(r + PairTable::kFx);
-  if constexpr (kHistory) ct += m * load8(r + PairTable::kCx);
-}
-
-// A touching pair's share of the statistics-step sums (pair k of the pass, i < j).
-template <class Law>
-__attribute__((always_inline)) inline void tally_contact(const Law& law, const PairTable& pt, std::uint32_t k,
-                                                         const Vec3* xi, std::size_t n_mob, StepTally& t) {
-  const double sq = pt.row(PairTable::kSqrtDr)[k];
-  const double flags = pt.row(PairTable::kFlags)[k];
-  ++t.n_contacts;
-  t.n_wall_contacts += (pt.j[k] >= n_mob);
-  t.n_sliding += static_cast<std::int64_t>(flags) & 1;
-  t.sum_e_n += law.normal.energy(sq, pt.row(PairTable::kDelta)[k]);
-  t.sum_mu += pt.row(PairTable::kMu)[k];
-  if constexpr (Law::has_history) t.sum_e_t += law.tangential.energy(sq, xi[k].squaredNorm());
-}
-
-// The second half-kick of sphere a (when it moves and its forces are finite) and its share of
-// the damping and tangential powers.
-__attribute__((always_inline)) inline void kick_and_powers(Particles& p, std::size_t a, bool kick, double h,
-                                                           const Vec3& f, const Vec3& t, const Vec3& fdv,
-                                                           const Vec3& ftv, BlockSums& s) {
-  if (kick) {
-    p.v[a] += (h * p.inv_mass[a]) * f;
-    p.w[a] += (h * p.inv_inertia[a]) * t;
-  }
-  s.p_damp += fdv.dot(p.v[a]);
-  s.p_tang += ftv.dot(p.v[a]) + t.dot(p.w[a]);
-}
-
-// The statistics of the pairs [k0, k1) (one block's own pairs) into t: the clamped count, the
-// largest sqrt(delta R) and the largest overlap ratio with its pair. They are kept in
-// kStatLanes interleaved lanes (pair k0 + q in lane q mod kStatLanes), one vector each, and
-// combined at the end: taken one pair at a time, each was a chain of dependent scalar
-// operations. None of them depends on the order: the maxima are exact (a NaN
-// is never taken, as with a sequential `>`), the pair of the largest ratio is the first in
-// pair order that has it, the count is whole. The sliding energy, a sum whose rounding does
-// depend on the order, is summed per sphere in gather: in lanes here it would depend on where
-// the pairs apart sit in the list, so on the skin (TinyScene.TrajectoryDoesNotDependOnTheSkin),
-// and one sum over the block's pairs in order was a chain of dependent additions that took
-// about 8 % of a step.
-inline constexpr std::size_t kStatLanes = 8;
-__attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt, std::size_t k0, std::size_t k1,
-                                                            StepTally& t) {
-  const double* __restrict flags = pt.row(PairTable::kFlags);
-  const double* __restrict sq = pt.row(PairTable::kSqrtDr);
-  const double* __restrict ratio = pt.row(PairTable::kRatio);
-  // per lane: clamped count, largest sqrt(delta R), largest ratio and its pair, in vectors of
-  // kStatLanes written with the vector extension. Left to itself, GCC made vector code of the
-  // count only and kept the maxima and the pair's index in scalar code with a branch a lane.
-  using contact::select;
-  static_assert(kStatLanes == 8);
-  const Lanes8 zero = {}, one = zero + 1.0, two = zero + 2.0;
-  Lanes8 vcl = zero, vsq = zero, vr = zero, vat = zero;
-  Lanes8 kv = Lanes8{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<double>(k0);  // exact: far below 2^53
-  std::size_t k = k0;
-  for (; k + kStatLanes <= k1; k += kStatLanes, kv += 8.0) {
-    const Lanes8 r = load8(ratio + k), s = load8(sq + k), fl = load8(flags + k);
-    vcl += select(fl >= two, one, zero);  // flags: capped + 2 clamped
-    vsq = select(vsq < s, s, vsq);
-    vat = select(r > vr, kv, vat);  // (before vr moves: both compare with the old largest)
-    vr = select(r > vr, r, vr);
-  }
-  double clamped[kStatLanes], msq[kStatLanes], mr[kStatLanes], at[kStatLanes];
-  std::memcpy(clamped, &vcl, sizeof vcl);
-  std::memcpy(msq, &vsq, sizeof vsq);
-  std::memcpy(mr, &vr, sizeof vr);
-  std::memcpy(at, &vat, sizeof vat);
-  for (std::size_t q = 0; k < k1; ++k, ++q) {
-    clamped[q] += flags[k] >= 2.0 ? 1.0 : 0.0;
-    msq[q] = msq[q] < sq[k] ? sq[k] : msq[q];
-    if (ratio[k] > mr[q]) {
-      mr[q] = ratio[k];
-      at[q] = static_cast<double>(k);
-    }
-  }
-  double n_cl = 0, best = t.max_overlap_ratio, best_at = -1.0;
-  for (std::size_t q = 0; q < kStatLanes; ++q) {
-    n_cl += clamped[q];
-    t.max_sqrt_dr = std::max(t.max_sqrt_dr, msq[q]);
-    // the largest ratio, and of equal ones the earliest pair (a tie with t's own value, which
-    // no pair here set, does not count: best_at is still -1 then)
-    if (mr[q] > best || (mr[q] == best && best_at >= 0.0 && at[q] < best_at)) {
-      best = mr[q];
-      best_at = at[q];
-    }
-  }
-  if (best_at >= 0.0) {
-    const auto kb = static_cast<std::size_t>(best_at);
-    t.max_overlap_ratio = best;
-    t.worst_i = pt.i[kb];
-    t.worst_j = pt.j[kb];
-  }
-  t.n_clamped += static_cast<std::int64_t>(n_cl);
-}
-
-// The end of sphere a's sums fd = [F | D] and ct = [t | F_T] (add_pair_record): stored as its
-// forces and torque, with kKick the second half-kick and the powers, and the finite check.
-template <bool kKick>
-__attribute__((always_inline)) inline void finish_sphere(Particles& p, std::size_t a, double h, const Lanes8& fd,
-                                                         const Lanes8& ct, BlockSums& s) {
-  const Vec3 f3(fd[0], fd[1], fd[2]), fd3(fd[4], fd[5], fd[6]), t3(ct[0], ct[1], ct[2]), ft3(ct[4], ct[5], ct[6]);
-  const double size2 = f3.squaredNorm() + t3.squaredNorm();
-  const bool ok = std::isfinite(size2);
-  if (!ok && s.finite) {
-    s.finite = false;
-    s.first_bad = static_cast<std::uint32_t>(a);
-  }
-  p.f[a] = f3;
-  p.t[a] = t3;
-  p.f_damp[a] = fd3;
-  p.f_tang[a] = ft3;
-  if constexpr (kKick) kick_and_powers(p, a, a < p.n_mobile && ok, h, f3, t3, fd3, ft3, s);
-}
-
-// finish_sphere for the eight spheres a0 .. a0 + 7 at once, in lanes of spheres: the same
-// operations on each, the stores as whole vectors (interleave3), and the powers added to the
-// block's sums sphere by sphere in order.
-template <bool kKick>
-__attribute__((always_inline)) inline void finish_eight(Particles& p, std::size_t a0, double h, Lanes8 fd[8],
-                                                        Lanes8 ct[8], BlockSums& s) {
-  using contact::select;
-  transpose8(fd);  // fd[c]: component c of the eight spheres' [F | D]
-  transpose8(ct);
-  const Lanes8 f[3] = {fd[0], fd[1], fd[2]}, d[3] = {fd[4], fd[5], fd[6]};
-  const Lanes8 t[3] = {ct[0], ct[1], ct[2]}, ft[3] = {ct[4], ct[5], ct[6]};
-  const std::size_t e = 3 * a0;
-  interleave3(f, flat(p.f) + e);
-  interleave3(t, flat(p.t) + e);
-  interleave3(d, flat(p.f_damp) + e);
-  interleave3(ft, flat(p.f_tang) + e);
-  const Lanes8 size2 = ((f[0] * f[0] + f[1] * f[1]) + f[2] * f[2]) + ((t[0] * t[0] + t[1] * t[1]) + t[2] * t[2]);
-  const Lanes8 finite = select(contact::lane_abs(size2) <= 1.7976931348623157e308, contact::splat<Lanes8>(1.0),
-                               contact::splat<Lanes8>(0.0));  // 0 for an infinity or a NaN
-  for (std::size_t l = 0; l < 8; ++l)
-    if (finite[l] == 0.0 && s.finite) {
-      s.finite = false;
-      s.first_bad = static_cast<std::uint32_t>(a0 + l);
-    }
-  if constexpr (kKick) {
-    Lanes8 v[3], w[3];
-    deinterleave3(flat(p.v) + e, v);
-    deinterleave3(flat(p.w) + e, w);
-    const Lanes8 sm = h * load8(p.inv_mass.data() + a0), si = h * load8(p.inv_inertia.data() + a0);
-    // kicked: mobile, with finite forces (lanes past n_mobile: the walls, never kicked)
-    const Lanes8 lane = Lanes8{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<double>(a0);
-    const Lanes8 kick = select(lane < static_cast<double>(p.n_mobile), finite, contact::splat<Lanes8>(0.0));
-    for (int c = 0; c < 3; ++c) {
-      v[c] = select(kick != 0.0, v[c] + sm * f[c], v[c]);
-      w[c] = select(kick != 0.0, w[c] + si * t[c], w[c]);
-    }
-    interleave3(v, flat(p.v) + e);
-    interleave3(w, flat(p.w) + e);
-    const Lanes8 p_d = (d[0] * v[0] + d[1] * v[1]) + d[2] * v[2];
-    const Lanes8 p_t = ((ft[0] * v[0] + ft[1] * v[1]) + ft[2] * v[2]) + ((t[0] * w[0] + t[1] * w[1]) + t[2] * w[2]);
-    for (std::size_t l = 0; l < 8; ++l) {
-      s.p_damp += p_d[l];
-      s.p_tang += p_t[l];
-    }
-  }
-}
-
-// The sphere pass over spheres [a0, a1) of one block: forces and torques (walls included:
-// they are the wall loads), with kKick the second half-kick and the audit powers, and the
-// block's sums. s_sum (statistics steps) receives each sphere's sum of sqrt(delta R_ij). The
-// sums are made sphere by sphere and ended eight spheres at a time (finish_eight); a block
-// whose sphere count is not a multiple of eight ends its last ones one by one.
-template <bool kKick, bool kTally, class Law>
-__attribute__((always_inline)) inline void gather(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
-            std::size_t a1, double* s_sum, BlockSums& out) {
-  BlockSums s{};
-  const double* rec = pt.records();
-  constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
-  const double* sq = pt.row(PairTable::kSqrtDr);
-  const Vec3* xi = Law::has_history ? pt.xi_next.data() : nullptr;  // the new histories (swapped in after the pass)
-  const double h = 0.5 * dt;
-  const std::size_t n_mob = p.n_mobile;
-  Lanes8 group_fd[8], group_ct[8];
-  for (std::size_t g0 = a0; g0 < a1; g0 += 8) {
-    const std::size_t g1 = std::min(a1, g0 + 8);
-    for (std::size_t a = g0; a < g1; ++a) {
-      const double ra = p.radius[a];
-      const Lanes8 m_j = {ra, ra, ra, ra, -1.0, -1.0, -1.0, -1.0}, m_i = {ra, ra, ra, ra, 1.0, 1.0, 1.0, 1.0};
-      // pairs (i, a), i < a: the forces on a are the opposites of those on i
-      Lanes8 fd = {}, ct = {};
-      double ssum = 0;
-      for (std::uint32_t u = pt.j_begin[a]; u < pt.j_begin[a + 1]; ++u) {
-        const std::uint32_t k = pt.j_pairs[u];
-        add_pair_record<false, Law::has_history>(rec + kWidth * k, m_j, fd, ct);
-        if constexpr (kTally) ssum += sq[k];
-      }
-      if (a < n_mob) {
-        // pairs (a, j), j > a, summed apart and then added, as the reference kernel does; lane 7
-        // of cto sums the sliding energy of the sphere's own pairs, in order: its share
-        Lanes8 fdo = {}, cto = {};
-        for (std::uint32_t k = list.m_begin[a]; k < list.m_begin[a + 1]; ++k) {
-          add_pair_record<true, Law::has_history>(rec + kWidth * k, m_i, fdo, cto);
-          if constexpr (kTally) {
-            ssum += sq[k];
-            if (sq[k] > 0.0) tally_contact(law, pt, k, xi, n_mob, s.tally);
-          }
-        }
-        if constexpr (Law::has_history) s.tally.e_friction += cto[7];
-        fd += fdo;
-        ct += cto;
-      }
-      if constexpr (kTally) s_sum[a] = ssum;
-      group_fd[a - g0] = fd;
-      group_ct[a - g0] = ct;
-    }
-    if (g1 - g0 == 8)
-      finish_eight<kKick>(p, g0, h, group_fd, group_ct, s);
-    else
-      for (std::size_t a = g0; a < g1; ++a) finish_sphere<kKick>(p, a, h, group_fd[a - g0], group_ct[a - g0], s);
-  }
-  // the block's own pairs (i among its spheres: one contiguous range of pairs)
-  if (a0 < n_mob) block_pair_stats(pt, list.m_begin[a0], list.m_begin[std::min(a1, n_mob)], s.tally);
-  out = s;
-}
-
-// The sphere pass for the instruction set in use (its lanes are one AVX-512 register).
-template <bool kKick, bool kTally, class Law>
-void gather_isa(const Law& law, Particles& p, const VerletList& list, const PairTable& pt, double dt, std::size_t a0,
-                std::size_t a1, double* s_sum, BlockSums& out) {
-  run_on_kernel_isa([&]() __attribute__((always_inline)) {
-    gather<kKick, kTally>(law, p, list, pt, dt, a0, a1, s_sum, out);
-  });
 }
 
 // Block sums combined in block order.

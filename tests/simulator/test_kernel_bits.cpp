@@ -17,6 +17,7 @@
 #include "formats/record.h"
 #include "simulator/engine/engine.h"
 #include "simulator/kernel/fast_forces.h"
+#include "simulator/kernel/sphere_pass.h"
 #include "tests/simulator/kernel_helpers.h"
 #include "tests/simulator/same_state.h"
 
