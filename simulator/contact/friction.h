@@ -50,7 +50,9 @@ class CoulombFriction {
   double mu(double /*slip_speed*/) const { return m_mu0; }
   template <bool kPowerOne, class T>
   __attribute__((always_inline)) T mu_lanes(T) const {
-    return splat<T>(m_mu0);
+    // 0 + mu0 is mu0 exactly (mu0 > 0); splat<T>(m_mu0) alone, GCC 12 built in the AVX-512 pair
+    // pass lane by lane, with eight masked broadcasts a step of eight pairs
+    return splat<T>(0.0) + m_mu0;
   }
   bool power_one() const { return true; }
 

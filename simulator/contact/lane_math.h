@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 
 namespace sim::contact {
 
@@ -53,10 +54,20 @@ __attribute__((always_inline)) inline Lanes8 select(Mask8 m, Lanes8 a, Lanes8 b)
 // false only when no lane of m is set. For one double it is always true: the portable loop
 // over pairs then keeps no branch (GCC vectorises it), and skips nothing.
 inline bool may_any(bool) { return true; }
+// (halves OR-ed together down to two lanes: of the loop over all eight lanes GCC made as many
+// lane extractions and scalar ORs)
 __attribute__((always_inline)) inline bool may_any(Mask8 m) {
-  long r = 0;
-  for (int l = 0; l < 8; ++l) r |= m[l];
-  return r != 0;
+  typedef long long Half __attribute__((vector_size(32)));
+  typedef long long Quarter __attribute__((vector_size(16)));
+  Half lo, hi;
+  std::memcpy(&lo, &m, sizeof lo);
+  std::memcpy(&hi, reinterpret_cast<const char*>(&m) + sizeof lo, sizeof hi);
+  const Half h = lo | hi;
+  Quarter a, b;
+  std::memcpy(&a, &h, sizeof a);
+  std::memcpy(&b, reinterpret_cast<const char*>(&h) + sizeof a, sizeof b);
+  const Quarter q = a | b;
+  return (q[0] | q[1]) != 0;
 }
 
 // c in every lane
