@@ -65,6 +65,33 @@ __attribute__((always_inline)) SHEARSIM_LANES_TARGET inline void load_vec3x8(con
   y = __builtin_shuffle(t1, t3, Mask8{0, 1, 8, 9, 4, 5, 12, 13});
 }
 
+// The same for spheres s[0] .. s[7] that all lie among the five spheres s[0] .. s[0] + 4, as
+// the first spheres of eight consecutive pairs mostly do (the list orders pairs by first
+// sphere): their 15 doubles in two masked loads (never past the array's n spheres), and each
+// component picked from them by one permutation. idx3[l] = 3 (s[l] - s[0]) (near_index).
+__attribute__((always_inline)) SHEARSIM_LANES_TARGET inline void load_vec3x8_near(const double* v, std::uint32_t s0,
+                                                                                     std::size_t n, __m512i idx3,
+                                                                                     Lanes8& x, Lanes8& y, Lanes8& z) {
+  const double* b = v + 3 * static_cast<std::size_t>(s0);
+  const std::size_t avail = 3 * (n - s0);  // doubles from b to the array's end
+  const auto m_lo = static_cast<__mmask8>(avail >= 8 ? 0xFF : (1u << avail) - 1);
+  const auto m_hi = static_cast<__mmask8>(avail >= 15 ? 0x7F : avail > 8 ? (1u << (avail - 8)) - 1 : 0);
+  const __m512d lo = _mm512_maskz_loadu_pd(m_lo, b), hi = _mm512_maskz_loadu_pd(m_hi, b + 8);
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i idx_y = _mm512_add_epi64(idx3, one), idx_z = _mm512_add_epi64(idx_y, one);
+  x = (Lanes8)_mm512_permutex2var_pd(lo, idx3, hi);
+  y = (Lanes8)_mm512_permutex2var_pd(lo, idx_y, hi);
+  z = (Lanes8)_mm512_permutex2var_pd(lo, idx_z, hi);
+}
+
+// 3 (s[l] - s[0]) for l = 0 .. 7, for load_vec3x8_near.
+__attribute__((always_inline)) SHEARSIM_LANES_TARGET inline __m512i near_index(const std::uint32_t* s) {
+  const __m512i rel = _mm512_sub_epi64(
+      _mm512_maskz_cvtepu32_epi64(0xFF, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s))),
+      _mm512_set1_epi64(s[0]));
+  return _mm512_add_epi64(_mm512_add_epi64(rel, rel), rel);
+}
+
 // Eight int32 as doubles (exact).
 __attribute__((always_inline)) inline Lanes8 to_lanes(const std::int32_t* p) {
   typedef std::int32_t I8 __attribute__((vector_size(32)));
@@ -82,6 +109,7 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
   const double* x = flat(p.x);
   const double* v = flat(p.v);
   const double* w = flat(p.w);
+  const std::size_t n_spheres = p.size();
   const double m_lx = -pt.lx, m_ly = -pt.ly;
   const double* xi = Law::has_history ? flat(list.m_xi) : nullptr;
   double* xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
@@ -102,7 +130,11 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
       const std::uint32_t* si = pt.i.data() + kq;
       const std::uint32_t* sj = pt.j.data() + kq;
       Lanes8 xa[3], xb[3];
-      load_vec3x8(x, si, xa[0], xa[1], xa[2]);
+      // the first spheres: within five consecutive ones (the usual case), or anywhere
+      if (si[7] - si[0] <= 4)
+        load_vec3x8_near(x, si[0], n_spheres, near_index(si), xa[0], xa[1], xa[2]);
+      else
+        load_vec3x8(x, si, xa[0], xa[1], xa[2]);
       load_vec3x8(x, sj, xb[0], xb[1], xb[2]);
       PairIn<Lanes8> in;
       in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + kq);
@@ -119,16 +151,22 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
       const std::uint32_t* si = pt.i.data() + k;
       const std::uint32_t* sj = pt.j.data() + k;
       Lanes8 va[3], vb[3];
-      load_vec3x8(v, si, va[0], va[1], va[2]);
-      load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
       PairIn<Lanes8> in;
+      if (si[7] - si[0] <= 4) {
+        const __m512i idx3 = near_index(si);
+        load_vec3x8_near(v, si[0], n_spheres, idx3, va[0], va[1], va[2]);
+        if constexpr (Law::has_history) load_vec3x8_near(w, si[0], n_spheres, idx3, in.wa[0], in.wa[1], in.wa[2]);
+      } else {
+        load_vec3x8(v, si, va[0], va[1], va[2]);
+        if constexpr (Law::has_history) load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
+      }
+      load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
       in.ri = load8(pt.ri.data() + k);
       in.rj = load8(pt.rj.data() + k);
       in.vrx = va[0] - vb[0];
       in.vry = va[1] - vb[1];
       in.vrz = va[2] - vb[2];
       if constexpr (Law::has_history) {
-        load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
         load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
         deinterleave3(xi + 3 * k, in.xi);
       }
