@@ -122,6 +122,7 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
   // dependent square roots and divisions of the current ones ran.
   constexpr std::size_t kChunk = 64;
   PairGeometry<Lanes8> geo[kChunk / 8];
+  PairMotion<Lanes8> motion[kChunk / 8];
   std::size_t k = k0;
   while (k + 8 <= k1) {
     const std::size_t n_steps = std::min(kChunk, k1 - k) / 8;
@@ -147,9 +148,10 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
       pair_geometry(in, geo[q], ratio);
       store8(pt.row(PairTable::kRatio) + kq, ratio);
     }
-    for (std::size_t q = 0; q < n_steps; ++q, k += 8) {
-      const std::uint32_t* si = pt.i.data() + k;
-      const std::uint32_t* sj = pt.j.data() + k;
+    for (std::size_t q = 0; q < n_steps; ++q) {
+      const std::size_t kq = k + 8 * q;
+      const std::uint32_t* si = pt.i.data() + kq;
+      const std::uint32_t* sj = pt.j.data() + kq;
       Lanes8 va[3], vb[3];
       PairIn<Lanes8> in;
       if (si[7] - si[0] <= 4) {
@@ -161,17 +163,21 @@ SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, V
         if constexpr (Law::has_history) load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
       }
       load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
-      in.ri = load8(pt.ri.data() + k);
-      in.rj = load8(pt.rj.data() + k);
       in.vrx = va[0] - vb[0];
       in.vry = va[1] - vb[1];
       in.vrz = va[2] - vb[2];
       if constexpr (Law::has_history) {
+        in.ri = load8(pt.ri.data() + kq);
+        in.rj = load8(pt.rj.data() + kq);
         load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
-        deinterleave3(xi + 3 * k, in.xi);
       }
+      pair_motion<Law::has_history>(in, geo[q], motion[q]);
+    }
+    for (std::size_t q = 0; q < n_steps; ++q, k += 8) {
+      PairIn<Lanes8> in;
+      if constexpr (Law::has_history) deinterleave3(xi + 3 * k, in.xi);
       PairOut<Lanes8> o;
-      pair_response<kPowerOne>(law, in, geo[q], dt_history, o);
+      pair_response<kPowerOne>(law, in, geo[q], motion[q], dt_history, o);
       if constexpr (Law::has_history) interleave3(o.xi, xi_out + 3 * k);
       for (std::size_t half = 0; half < kWidth; half += 8) {
         transpose8(o.rec + half);

@@ -72,24 +72,36 @@ __attribute__((always_inline)) inline void pair_geometry(const PairIn<T>& in, Pa
   ratio = g.delta / select(in.ri < in.rj, in.ri, in.rj);
 }
 
-// The rest of the pair's step, from its geometry: the law's normal and tangential parts and
-// the record. Reads the velocities, spins, radii and history of `in`. dt_history: dt in a
-// step, 0 for the set-up evaluation.
+// The pair's relative motion, from its geometry: the overlap's rate (-(v_r . n)) and, for a
+// law with friction, the slip velocity v_T. Reads the velocities, spins and radii of `in`.
+template <class T>
+struct PairMotion {
+  T ddelta_dt, vtx, vty, vtz;
+};
+template <bool kHistory, class T>
+__attribute__((always_inline)) inline void pair_motion(const PairIn<T>& in, const PairGeometry<T>& g,
+                                                       PairMotion<T>& m) {
+  m.ddelta_dt = -(in.vrx * g.nx + in.vry * g.ny + in.vrz * g.nz);
+  if constexpr (kHistory) slip_velocity(g.nx, g.ny, g.nz, in, m.vtx, m.vty, m.vtz);
+}
+
+// The rest of the pair's step, from its geometry and motion: the law's normal and tangential
+// parts and the record. Reads the history of `in`. dt_history: dt in a step, 0 for the set-up
+// evaluation.
 template <bool kPowerOne, class Law, class T>
 __attribute__((always_inline)) inline void pair_response(const Law& law, const PairIn<T>& in,
-                                                         const PairGeometry<T>& g, double dt_history,
-                                                         PairOut<T>& o) {
+                                                         const PairGeometry<T>& g, const PairMotion<T>& m,
+                                                         double dt_history, PairOut<T>& o) {
   using contact::select;
   const T zero = contact::splat<T>(0.0);
   const auto apart = g.apart != zero;
   const T nx = g.nx, ny = g.ny, nz = g.nz, delta = g.delta, sqrt_dr = g.sqrt_dr;
-  const T ddelta_dt = -(in.vrx * nx + in.vry * ny + in.vrz * nz);
+  const T ddelta_dt = m.ddelta_dt;
   T f_el, clamped;
   const T f_n = law.normal_lanes(sqrt_dr, delta, ddelta_dt, f_el, clamped);
   T ftx = zero, fty = zero, ftz = zero, mu = zero, e_fric = zero, capped = zero;
   if constexpr (Law::has_history) {
-    T vtx, vty, vtz;
-    slip_velocity(nx, ny, nz, in, vtx, vty, vtz);
+    const T vtx = m.vtx, vty = m.vty, vtz = m.vtz;
     T xix = in.xi[0], xiy = in.xi[1], xiz = in.xi[2];
     law.tangential.template update_lanes<kPowerOne>(nx, ny, nz, sqrt_dr, contact::lane_abs(f_n), vtx, vty, vtz,
                                                     dt_history, xix, xiy, xiz, ftx, fty, ftz, mu, capped, e_fric);
@@ -127,13 +139,15 @@ __attribute__((always_inline)) inline void pair_response(const Law& law, const P
   o.delta = delta;
 }
 
-// The pair's whole step without branches (geometry, then response).
+// The pair's whole step without branches (geometry, motion, response).
 template <bool kPowerOne, class Law, class T>
 __attribute__((always_inline)) inline void pair_math(const Law& law, const PairIn<T>& in, double dt_history,
                                                      PairOut<T>& o) {
   PairGeometry<T> g;
   pair_geometry(in, g, o.ratio);
-  pair_response<kPowerOne>(law, in, g, dt_history, o);
+  PairMotion<T> m;
+  pair_motion<Law::has_history>(in, g, m);
+  pair_response<kPowerOne>(law, in, g, m, dt_history, o);
 }
 
 }  // namespace sim
