@@ -100,96 +100,123 @@ __attribute__((always_inline)) inline Lanes8 to_lanes(const std::int32_t* p) {
   return __builtin_convertvector(v, Lanes8);
 }
 
-// The pair pass over pairs [k0, k1) eight at a time; the remaining (k1 - k0) % 8 pairs go to
-// tail(k, k1), the portable loop. Arguments as pair_loop's.
-template <bool kTally, bool kPowerOne, class Law, class Tail>
-SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list,
-                                                               PairTable& pt, double dt_history, std::size_t k0,
-                                                               std::size_t k1, const Tail& tail) {
-  const double* x = flat(p.x);
-  const double* v = flat(p.v);
-  const double* w = flat(p.w);
-  const std::size_t n_spheres = p.size();
-  const double m_lx = -pt.lx, m_ly = -pt.ly;
-  const double* xi = Law::has_history ? flat(list.m_xi) : nullptr;
-  double* xi_out = Law::has_history ? flat(pt.xi_next) : nullptr;
+// The three loops of the pair pass (pair_loop_lanes), each for the eight pairs k .. k + 7.
+// The first spheres of eight pairs are loaded with load_vec3x8_near when they lie within five
+// consecutive spheres (the usual case), otherwise with load_vec3x8.
+//
+// What the three loops read and write, found once per pass.
+struct LanesArrays {
+  const double *x, *v, *w, *xi, *ri, *rj, *r_eff;
+  double *xi_out, *rec, *ratio, *sqrt_dr, *flags, *mu, *delta;
+  const std::uint32_t *i, *j;
+  const std::int32_t *cx, *cy;
+  double m_lx, m_ly;
+  std::size_t n_spheres;
+  LanesArrays(const Particles& p, VerletList& list, PairTable& pt)
+      : x(flat(p.x)), v(flat(p.v)), w(flat(p.w)), xi(flat(list.m_xi)), ri(pt.ri.data()), rj(pt.rj.data()),
+        r_eff(pt.r_eff.data()), xi_out(flat(pt.xi_next)), rec(pt.records()), ratio(pt.row(PairTable::kRatio)),
+        sqrt_dr(pt.row(PairTable::kSqrtDr)), flags(pt.row(PairTable::kFlags)), mu(pt.row(PairTable::kMu)),
+        delta(pt.row(PairTable::kDelta)), i(pt.i.data()), j(pt.j.data()), cx(pt.cx.data()), cy(pt.cy.data()),
+        m_lx(-pt.lx), m_ly(-pt.ly), n_spheres(p.size()) {}
+};
+
+// Geometry: positions, the contact test, the normal, the overlap (pair_geometry); the ratio row.
+SHEARSIM_LANES_TARGET __attribute__((always_inline)) inline void lanes_geometry(const LanesArrays& t, std::size_t k,
+                                                                                PairGeometry<Lanes8>& g) {
+  const std::uint32_t* si = t.i + k;
+  const std::uint32_t* sj = t.j + k;
+  Lanes8 xa[3], xb[3];
+  if (si[7] - si[0] <= 4)
+    load_vec3x8_near(t.x, si[0], t.n_spheres, near_index(si), xa[0], xa[1], xa[2]);
+  else
+    load_vec3x8(t.x, si, xa[0], xa[1], xa[2]);
+  load_vec3x8(t.x, sj, xb[0], xb[1], xb[2]);
+  PairIn<Lanes8> in;
+  in.dx = xa[0] - xb[0] + t.m_lx * to_lanes(t.cx + k);
+  in.dy = xa[1] - xb[1] + t.m_ly * to_lanes(t.cy + k);
+  in.dz = xa[2] - xb[2];
+  in.ri = load8(t.ri + k);
+  in.rj = load8(t.rj + k);
+  in.r_eff = load8(t.r_eff + k);
+  Lanes8 ratio;
+  pair_geometry(in, g, ratio);
+  store8(t.ratio + k, ratio);
+}
+
+// Motion: velocities and spins, the overlap's rate and the slip velocity (pair_motion).
+template <bool kHistory>
+SHEARSIM_LANES_TARGET __attribute__((always_inline)) inline void lanes_motion(const LanesArrays& t, std::size_t k,
+                                                                              const PairGeometry<Lanes8>& g,
+                                                                              PairMotion<Lanes8>& m) {
+  const std::uint32_t* si = t.i + k;
+  const std::uint32_t* sj = t.j + k;
+  Lanes8 va[3], vb[3];
+  PairIn<Lanes8> in;
+  if (si[7] - si[0] <= 4) {
+    const __m512i idx3 = near_index(si);
+    load_vec3x8_near(t.v, si[0], t.n_spheres, idx3, va[0], va[1], va[2]);
+    if constexpr (kHistory) load_vec3x8_near(t.w, si[0], t.n_spheres, idx3, in.wa[0], in.wa[1], in.wa[2]);
+  } else {
+    load_vec3x8(t.v, si, va[0], va[1], va[2]);
+    if constexpr (kHistory) load_vec3x8(t.w, si, in.wa[0], in.wa[1], in.wa[2]);
+  }
+  load_vec3x8(t.v, sj, vb[0], vb[1], vb[2]);
+  in.vrx = va[0] - vb[0];
+  in.vry = va[1] - vb[1];
+  in.vrz = va[2] - vb[2];
+  if constexpr (kHistory) {
+    in.ri = load8(t.ri + k);
+    in.rj = load8(t.rj + k);
+    load_vec3x8(t.w, sj, in.wb[0], in.wb[1], in.wb[2]);
+  }
+  pair_motion<kHistory>(in, g, m);
+}
+
+// Response: the history, the law and the record (pair_response), stored.
+template <bool kTally, bool kPowerOne, class Law>
+SHEARSIM_LANES_TARGET __attribute__((always_inline)) inline void lanes_response(const Law& law, const LanesArrays& t,
+                                                                                double dt_history, std::size_t k,
+                                                                                const PairGeometry<Lanes8>& g,
+                                                                                const PairMotion<Lanes8>& m) {
   constexpr std::size_t kWidth = PairTable::record_width(Law::has_history);
-  double* rec = pt.records();
-  // In chunks of kChunk pairs, two loops: the geometry of all the chunk's pairs (positions,
-  // the sqrt, the division and the overlap's sqrt), kept in a buffer that stays in L1, then
-  // their response (velocities, spins, history, law, record). One loop doing both held too many
-  // instructions for the core to work on the next eight pairs while the long chain of
-  // dependent square roots and divisions of the current ones ran.
+  PairIn<Lanes8> in;
+  if constexpr (Law::has_history) deinterleave3(t.xi + 3 * k, in.xi);
+  PairOut<Lanes8> o;
+  pair_response<kPowerOne>(law, in, g, m, dt_history, o);
+  if constexpr (Law::has_history) interleave3(o.xi, t.xi_out + 3 * k);
+  for (std::size_t half = 0; half < kWidth; half += 8) {
+    transpose8(o.rec + half);
+    for (std::size_t r = 0; r < 8; ++r) store8(t.rec + kWidth * (k + r) + half, o.rec[half + r]);
+  }
+  store8(t.sqrt_dr + k, o.sqrt_dr);
+  store8(t.flags + k, o.flags);
+  if constexpr (kTally) {
+    store8(t.mu + k, o.mu);
+    store8(t.delta + k, o.delta);
+  }
+}
+
+// The pair pass over pairs [k0, k1) eight at a time; the remaining (k1 - k0) % 8 pairs go to
+// tail(k, k1), the portable loop. Arguments as pair_loop's. In chunks of kChunk pairs, three
+// loops: the geometry of all the chunk's pairs (positions, the sqrt, the division and the
+// overlap's sqrt), their motion, and their response, what one hands the next kept in buffers
+// that stay in L1. One loop doing all of it held too many instructions for the core to work on
+// the next eight pairs while the long chain of dependent square roots and divisions of the
+// current ones ran.
+template <bool kTally, bool kPowerOne, class Law, class Tail>
+SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list, PairTable& pt,
+                                           double dt_history, std::size_t k0, std::size_t k1, const Tail& tail) {
   constexpr std::size_t kChunk = 64;
+  const LanesArrays t(p, list, pt);
   PairGeometry<Lanes8> geo[kChunk / 8];
   PairMotion<Lanes8> motion[kChunk / 8];
   std::size_t k = k0;
   while (k + 8 <= k1) {
     const std::size_t n_steps = std::min(kChunk, k1 - k) / 8;
-    for (std::size_t q = 0; q < n_steps; ++q) {
-      const std::size_t kq = k + 8 * q;
-      const std::uint32_t* si = pt.i.data() + kq;
-      const std::uint32_t* sj = pt.j.data() + kq;
-      Lanes8 xa[3], xb[3];
-      // the first spheres: within five consecutive ones (the usual case), or anywhere
-      if (si[7] - si[0] <= 4)
-        load_vec3x8_near(x, si[0], n_spheres, near_index(si), xa[0], xa[1], xa[2]);
-      else
-        load_vec3x8(x, si, xa[0], xa[1], xa[2]);
-      load_vec3x8(x, sj, xb[0], xb[1], xb[2]);
-      PairIn<Lanes8> in;
-      in.dx = xa[0] - xb[0] + m_lx * to_lanes(pt.cx.data() + kq);
-      in.dy = xa[1] - xb[1] + m_ly * to_lanes(pt.cy.data() + kq);
-      in.dz = xa[2] - xb[2];
-      in.ri = load8(pt.ri.data() + kq);
-      in.rj = load8(pt.rj.data() + kq);
-      in.r_eff = load8(pt.r_eff.data() + kq);
-      Lanes8 ratio;
-      pair_geometry(in, geo[q], ratio);
-      store8(pt.row(PairTable::kRatio) + kq, ratio);
-    }
-    for (std::size_t q = 0; q < n_steps; ++q) {
-      const std::size_t kq = k + 8 * q;
-      const std::uint32_t* si = pt.i.data() + kq;
-      const std::uint32_t* sj = pt.j.data() + kq;
-      Lanes8 va[3], vb[3];
-      PairIn<Lanes8> in;
-      if (si[7] - si[0] <= 4) {
-        const __m512i idx3 = near_index(si);
-        load_vec3x8_near(v, si[0], n_spheres, idx3, va[0], va[1], va[2]);
-        if constexpr (Law::has_history) load_vec3x8_near(w, si[0], n_spheres, idx3, in.wa[0], in.wa[1], in.wa[2]);
-      } else {
-        load_vec3x8(v, si, va[0], va[1], va[2]);
-        if constexpr (Law::has_history) load_vec3x8(w, si, in.wa[0], in.wa[1], in.wa[2]);
-      }
-      load_vec3x8(v, sj, vb[0], vb[1], vb[2]);
-      in.vrx = va[0] - vb[0];
-      in.vry = va[1] - vb[1];
-      in.vrz = va[2] - vb[2];
-      if constexpr (Law::has_history) {
-        in.ri = load8(pt.ri.data() + kq);
-        in.rj = load8(pt.rj.data() + kq);
-        load_vec3x8(w, sj, in.wb[0], in.wb[1], in.wb[2]);
-      }
-      pair_motion<Law::has_history>(in, geo[q], motion[q]);
-    }
-    for (std::size_t q = 0; q < n_steps; ++q, k += 8) {
-      PairIn<Lanes8> in;
-      if constexpr (Law::has_history) deinterleave3(xi + 3 * k, in.xi);
-      PairOut<Lanes8> o;
-      pair_response<kPowerOne>(law, in, geo[q], motion[q], dt_history, o);
-      if constexpr (Law::has_history) interleave3(o.xi, xi_out + 3 * k);
-      for (std::size_t half = 0; half < kWidth; half += 8) {
-        transpose8(o.rec + half);
-        for (std::size_t r = 0; r < 8; ++r) store8(rec + kWidth * (k + r) + half, o.rec[half + r]);
-      }
-      store8(pt.row(PairTable::kSqrtDr) + k, o.sqrt_dr);
-      store8(pt.row(PairTable::kFlags) + k, o.flags);
-      if constexpr (kTally) {
-        store8(pt.row(PairTable::kMu) + k, o.mu);
-        store8(pt.row(PairTable::kDelta) + k, o.delta);
-      }
-    }
+    for (std::size_t q = 0; q < n_steps; ++q) lanes_geometry(t, k + 8 * q, geo[q]);
+    for (std::size_t q = 0; q < n_steps; ++q) lanes_motion<Law::has_history>(t, k + 8 * q, geo[q], motion[q]);
+    for (std::size_t q = 0; q < n_steps; ++q, k += 8)
+      lanes_response<kTally, kPowerOne>(law, t, dt_history, k, geo[q], motion[q]);
   }
   if (k < k1) tail(k, k1);
 }
