@@ -200,9 +200,10 @@ SHEARSIM_LANES_TARGET __attribute__((always_inline)) inline void lanes_response(
 // tail(k, k1), the portable loop. Arguments as pair_loop's. In chunks of kChunk pairs, three
 // loops: the geometry of all the chunk's pairs (positions, the sqrt, the division and the
 // overlap's sqrt), their motion, and their response, what one hands the next kept in buffers
-// that stay in L1. One loop doing all of it held too many instructions for the core to work on
-// the next eight pairs while the long chain of dependent square roots and divisions of the
-// current ones ran.
+// that stay in L1. Each split made the pass a few per cent faster (README, Speed); probably
+// because one loop doing all of it held too many instructions for the core to work on the
+// next eight pairs while the long chain of dependent square roots and divisions of the current
+// ones ran.
 template <bool kTally, bool kPowerOne, class Law, class Tail>
 SHEARSIM_LANES_TARGET void pair_loop_lanes(const Law& law, const Particles& p, VerletList& list, PairTable& pt,
                                            double dt_history, std::size_t k0, std::size_t k1, const Tail& tail) {
