@@ -39,7 +39,9 @@ struct WideSums {
   // fd = [F | D]; ct = [t | F_T] += m [C | T] with m = [R R R R s s s s], s = 1 for i and -1
   // for j: (-1) T is -T exactly, the same bits as subtracting T
   Lanes8 fd = {}, ct = {}, m;
-  WideSums(double ra, double s) : m{ra, ra, ra, ra, s, s, s, s} {}
+  // (m from two broadcasts: the list {ra, ..., s} made GCC warn that m may be used uninitialized)
+  WideSums(double ra, double s)
+      : m(__builtin_shuffle(contact::splat<Lanes8>(ra), contact::splat<Lanes8>(s), Mask8{0, 1, 2, 3, 8, 9, 10, 11})) {}
   template <bool kOnI, bool kHistory>
   __attribute__((always_inline)) void add(const double* r) {
     if constexpr (kOnI)
