@@ -31,10 +31,17 @@ __attribute__((always_inline)) inline Lane4 load4(const double* p) {
   return v;
 }
 
+// Lanes o, o + 1 and o + 2 of v as a 3-vector.
+template <class V>
+__attribute__((always_inline)) inline Vec3 lanes_xyz(const V& v, int o) {
+  return Vec3(v[o], v[o + 1], v[o + 2]);
+}
+
 // One sphere's sums over pairs in which it is the first sphere (kOnI: records added) or the
 // second (subtracted, the torque added), for a sphere of radius ra. Lane 3 of T holds the
 // pair's sliding energy (pair_table.h), so e_fric() of a first sphere's sums is its share of
-// it, summed in pair order.
+// it, summed in pair order; vectors() gives the sphere's force, damping force, torque and
+// tangential force.
 struct WideSums {
   // fd = [F | D]; ct = [t | F_T] += m [C | T] with m = [R R R R s s s s], s = 1 for i and -1
   // for j: (-1) T is -T exactly, the same bits as subtracting T
@@ -55,10 +62,9 @@ struct WideSums {
     ct += o.ct;
   }
   double e_fric() const { return ct[7]; }
-  Vec3 force() const { return Vec3(fd[0], fd[1], fd[2]); }
-  Vec3 damping() const { return Vec3(fd[4], fd[5], fd[6]); }
-  Vec3 torque() const { return Vec3(ct[0], ct[1], ct[2]); }
-  Vec3 tangential() const { return Vec3(ct[4], ct[5], ct[6]); }
+  void vectors(Vec3& f3, Vec3& fd3, Vec3& t3, Vec3& ft3) const {
+    f3 = lanes_xyz(fd, 0), fd3 = lanes_xyz(fd, 4), t3 = lanes_xyz(ct, 0), ft3 = lanes_xyz(ct, 4);
+  }
 };
 struct QuadSums {
   Lane4 f = {}, fd = {}, t = {}, ft = {};
@@ -88,10 +94,9 @@ struct QuadSums {
     ft += o.ft;
   }
   double e_fric() const { return ft[3]; }
-  Vec3 force() const { return Vec3(f[0], f[1], f[2]); }
-  Vec3 damping() const { return Vec3(fd[0], fd[1], fd[2]); }
-  Vec3 torque() const { return Vec3(t[0], t[1], t[2]); }
-  Vec3 tangential() const { return Vec3(ft[0], ft[1], ft[2]); }
+  void vectors(Vec3& f3, Vec3& fd3, Vec3& t3, Vec3& ft3) const {
+    f3 = lanes_xyz(f, 0), fd3 = lanes_xyz(fd, 0), t3 = lanes_xyz(t, 0), ft3 = lanes_xyz(ft, 0);
+  }
 };
 
 // A touching pair's share of the statistics-step sums (pair k of the pass, i < j).
@@ -191,7 +196,8 @@ __attribute__((always_inline)) inline void block_pair_stats(const PairTable& pt,
 template <bool kKick, class Sums>
 __attribute__((always_inline)) inline void finish_sphere(Particles& p, std::size_t a, double h, const Sums& sums,
                                                          BlockSums& s) {
-  const Vec3 f3 = sums.force(), fd3 = sums.damping(), t3 = sums.torque(), ft3 = sums.tangential();
+  Vec3 f3, fd3, t3, ft3;  // force, damping force, torque, tangential force
+  sums.vectors(f3, fd3, t3, ft3);
   const double size2 = f3.squaredNorm() + t3.squaredNorm();
   const bool ok = std::isfinite(size2);
   if (!ok && s.finite) {
