@@ -104,7 +104,7 @@ class EngineImpl final : public Engine {
       list.build(p, box);
       return true;
     }
-    const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
+    const std::size_t nt = step_threads(pool);
     const ThreadPlan& plan = this->plan(nt);
     m_moved.assign(nt, 0.0);
     // the walls' own motion first (as move_walls), then each thread moves its spheres: its
@@ -113,7 +113,7 @@ class EngineImpl final : public Engine {
     walls.top_x += walls.top_vx * dt;
     walls.top_z += walls.top_vz * dt;
     const std::size_t first_top = n_mob + p.n_bottom;
-    pool.run_per_thread([&](std::size_t th) {
+    per_thread(pool, nt, [&](std::size_t th) {
       double moved = drift_isa(p, x0, plan.pair_begin[th], plan.pair_begin[th + 1], dt);
       auto move = [&](std::size_t a0, std::size_t a1, const Vec3& v, bool top) {
         for (std::size_t a = a0; a < a1; ++a) {
@@ -145,7 +145,8 @@ class EngineImpl final : public Engine {
                    ContactSink* sink, StepTally& t) {
     if (table.built_from != l.n_builds() || table.n_pairs != l.n_pairs()) table.build(l, pp, box);
     WorkerPool& pool = this->pool();
-    const std::size_t nt = static_cast<std::size_t>(pool.n_threads());
+    // (the spare table's passes, outside a step, on all of the pool's threads)
+    const std::size_t nt = &table == &m_table ? step_threads(pool) : static_cast<std::size_t>(pool.n_threads());
     const ThreadPlan& plan = &table == &m_table ? this->plan(nt) : m_spare_plan;
     if (&table != &m_table) m_spare_plan.build(pp, l, table, nt);
     const std::size_t n = pp.size();
@@ -159,7 +160,7 @@ class EngineImpl final : public Engine {
     // each thread's pairs, with its early blocks summed as soon as their pairs are done (in
     // steps of 8 pairs from the thread's first, so that the eight-pair pass leaves a remainder
     // at the end only); then the late blocks (ThreadPlan)
-    pool.run_per_thread([&](std::size_t th) {
+    per_thread(pool, nt, [&](std::size_t th) {
       const std::size_t k0 = l.m_begin[plan.pair_begin[th]], k1 = l.m_begin[plan.pair_begin[th + 1]];
       std::size_t done = k0;
       for (std::size_t b : plan.early[th]) {
@@ -175,7 +176,7 @@ class EngineImpl final : public Engine {
       }
       if (done < k1) pair_pass<kTally>(m_law, pp, l, table, dt_history, done, k1);
     }, kSlotPairs);
-    pool.run_per_thread([&](std::size_t th) {
+    per_thread(pool, nt, [&](std::size_t th) {
       for (std::size_t b : plan.late[th]) sum_block(b);
     }, kSlotSpheres);
     if constexpr (Law::has_history) l.m_xi.swap(table.xi_next);
@@ -193,6 +194,13 @@ class EngineImpl final : public Engine {
   // The thread plan of the engine's own table, remade with the table or the thread count.
   const ThreadPlan& plan(std::size_t nt) {
     if (m_table.built_from != list.n_builds() || m_table.n_pairs != list.n_pairs()) m_table.build(list, p, box);
+    // a step the pool runs on the calling thread alone, in a pool of several: the one-thread
+    // plan, so that the step does a one-thread engine's work (the several threads' plan done
+    // part by part leaves more blocks for after the pairs, when their records are out of cache)
+    if (nt == 1 && pool().n_threads() > 1) {
+      if (m_plan_one.n_threads != 1 || m_plan_one.built_from != m_table.built_from) m_plan_one.build(p, list, m_table, 1);
+      return m_plan_one;
+    }
     // remade with the table, and every kRebalanceSteps steps when the threads' paces differ
     const bool stale = m_plan.n_threads != nt || m_plan.built_from != m_table.built_from;
     if (stale || (nt > 1 && m_steps_since_plan >= kRebalanceSteps)) {
@@ -237,12 +245,25 @@ class EngineImpl final : public Engine {
     for (double& x : share) x /= norm;
     return true;
   }
+  // The threads of this step's passes: the pool's, or 1 when the pool runs the step on the
+  // calling thread alone; and a per-thread pass over that many.
+  static std::size_t step_threads(const WorkerPool& pool) {
+    return pool.serial_step() ? 1 : static_cast<std::size_t>(pool.n_threads());
+  }
+  template <class F>
+  static void per_thread(WorkerPool& pool, std::size_t nt, const F& part, int slot = 0) {
+    if (nt == 1)
+      part(std::size_t{0});
+    else
+      pool.run_per_thread(part, slot);
+  }
+
   // time slots of the pool: the drift and the pair pass with the early blocks (one split), the late blocks
   static constexpr int kSlotPairs = 0, kSlotSpheres = 1;
 
   Law m_law;
   PairTable m_table;
-  ThreadPlan m_plan, m_spare_plan;
+  ThreadPlan m_plan, m_plan_one, m_spare_plan;
   std::vector<BlockSums> m_blocks;
   std::vector<double> m_moved;
 };

@@ -156,50 +156,16 @@ void WorkerPool::reset_part_seconds() {
 }
 
 void WorkerPool::begin_step() {
-  if (m_workers.empty()) {
+  if (m_workers.empty())
     m_serial_step = true;
-    return;
-  }
-  const std::int64_t phase = m_step;
-  if (!m_adaptive)
-    m_serial_step = false;
-  else if (phase < kProbe)
-    m_serial_step = true;
-  else if (phase < 2 * kProbe)
-    m_serial_step = false;
   else
-    m_serial_step = m_prefer_serial;
+    m_serial_step = m_adaptive && m_choice.serial();
   m_step_start = now_seconds();
 }
 
 void WorkerPool::end_step(bool plain) {
-  const double dt = now_seconds() - m_step_start;
-  const std::int64_t phase = m_step;
-  if (m_adaptive && phase < 2 * kProbe) {
-    // plain steps (k = 0) are compared when both probes had some, else all steps (k = 1)
-    for (int k = 0; k < 2; ++k) {
-      if (k == 0 && !plain) continue;
-      (m_serial_step ? m_time_serial[k] : m_time_parallel[k]) += dt;
-      ++(m_serial_step ? m_count_serial[k] : m_count_parallel[k]);
-    }
-  }
-  if (phase == 2 * kProbe - 1) {
-    const int k = (m_count_serial[0] > 0 && m_count_parallel[0] > 0) ? 0 : 1;
-    if (m_count_serial[k] > 0 && m_count_parallel[k] > 0) {
-      m_prefer_serial = m_time_serial[k] / static_cast<double>(m_count_serial[k]) <
-                        m_time_parallel[k] / static_cast<double>(m_count_parallel[k]);
-      m_next_period = m_prefer_serial ? std::min(2 * m_period, kMaxPeriod) : kPeriod;
-    }
-    for (int u = 0; u < 2; ++u) {
-      m_time_serial[u] = m_time_parallel[u] = 0;
-      m_count_serial[u] = m_count_parallel[u] = 0;
-    }
-  }
+  if (!m_workers.empty() && m_adaptive) m_choice.done(now_seconds() - m_step_start, plain);
   (m_serial_step ? m_steps_serial : m_steps_parallel)++;
-  if (++m_step >= m_period) {
-    m_step = 0;
-    m_period = m_next_period;
-  }
 }
 
 }  // namespace sim

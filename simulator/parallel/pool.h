@@ -12,14 +12,10 @@
 //
 // Contention. When another process holds a core, a worker can be descheduled for a whole
 // time slice (milliseconds) in the middle of a task, and the step waits for it. The engine
-// therefore brackets each step with begin_step / end_step and the pool times the steps: at the
-// start of every period of kPeriod steps it runs kProbe steps on the calling thread alone and
-// kProbe steps with all threads, and for the rest of the period keeps whichever had the
-// smaller mean time per step (of the steps the engine calls plain, without a list build or
-// statistics, when both probes had some; else of all steps). Each time the calling thread
-// alone wins, the next period is twice as long (up to kMaxPeriod), so that sustained
-// contention costs little probing; a win of all threads goes back to kPeriod. Since results do not depend on the thread count, switching costs nothing in
-// reproducibility.
+// therefore brackets each step with begin_step / end_step, the pool times the steps, and
+// StepChoice (step_choice.h) decides from those times, step by step, whether the next one runs
+// on all threads or on the calling thread alone. Since results do not depend on the thread
+// count, switching costs nothing in reproducibility.
 #pragma once
 
 #include <atomic>
@@ -30,6 +26,8 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "simulator/parallel/step_choice.h"
 
 namespace sim {
 
@@ -83,15 +81,16 @@ class WorkerPool {
   // A step's passes use all threads or the calling thread alone, as chosen at begin_step.
   void begin_step();
   void end_step(bool plain);
+  // Whether this step's passes run on the calling thread alone (always, without workers).
+  bool serial_step() const { return m_serial_step; }
   // Steps run with all threads and with the calling thread alone.
   std::int64_t steps_parallel() const { return m_steps_parallel; }
   std::int64_t steps_serial() const { return m_steps_serial; }
   // Turns the contention probe off (always all threads), e.g. to measure raw scaling.
   void set_adaptive(bool on) { m_adaptive = on; }
 
-  static constexpr std::int64_t kPeriod = 2048;
-  static constexpr std::int64_t kMaxPeriod = 32768;
-  static constexpr std::int64_t kProbe = 64;
+  static constexpr std::int64_t kPeriod = StepChoice::kPeriod;
+  static constexpr std::int64_t kProbe = StepChoice::kProbe;
 
  private:
   void worker_loop(std::size_t index);
@@ -123,13 +122,8 @@ class WorkerPool {
   Sleeper m_waiting;  // the caller waiting for the pass to end
   // adaptive choice between all threads and the calling thread alone
   bool m_serial_step = false;  // this step runs on the calling thread alone
-  std::int64_t m_step = 0;     // steps begun in the current period
-  std::int64_t m_period = kPeriod, m_next_period = kPeriod;
+  StepChoice m_choice;
   std::int64_t m_steps_parallel = 0, m_steps_serial = 0;
-  // seconds and counts of the probe steps of this period: [0] plain steps, [1] all steps
-  double m_time_parallel[2] = {0, 0}, m_time_serial[2] = {0, 0};
-  std::int64_t m_count_parallel[2] = {0, 0}, m_count_serial[2] = {0, 0};
-  bool m_prefer_serial = false;
   double m_step_start = 0;
 };
 
