@@ -32,13 +32,13 @@ namespace sim {
 
 class StepChoice {
  public:
-  static constexpr std::int64_t kPeriod = 2048;
-  static constexpr std::int64_t kMaxPeriod = 32768;
-  static constexpr std::int64_t kProbe = 64;
-  static constexpr std::int64_t kWarm = 8;
-  static constexpr std::int64_t kWindow = 64;
-  static constexpr double kSlack = 1.25;
-  static constexpr int kSlowWindows = 2;
+  static constexpr std::int64_t kPeriod = 2048;     // steps of a period after all threads won
+  static constexpr std::int64_t kMaxPeriod = 32768;  // the longest, after one thread kept winning
+  static constexpr std::int64_t kProbe = 64;       // steps of each probe half
+  static constexpr std::int64_t kWarm = 8;         // of them not counted
+  static constexpr std::int64_t kWindow = 64;      // steps of a watched window
+  static constexpr double kSlack = 1.25;           // a window slower than this, times one thread's mean, is slow
+  static constexpr int kSlowWindows = 2;           // slow windows in a row that end all threads' steps
 
   // Whether the step about to begin runs on the calling thread alone.
   bool serial() const {
