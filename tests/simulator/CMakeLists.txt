@@ -34,6 +34,11 @@ add_test(NAME KillAndResume.ShearsimKilledAndResumedEqualsStraightRun
 # long: three runs of strain 0.3, past its 300 s timeout in a sanitizer build.
 set_tests_properties(KillAndResume.ShearsimKilledAndResumedEqualsStraightRun PROPERTIES TIMEOUT 300 LABELS long)
 
+# The committed demo record is what this build makes (data-samples/make.sh remakes it).
+add_test(NAME DataSamples.DemoRecordIsWhatThisBuildMakes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sample_reproduces.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(DataSamples.DemoRecordIsWhatThisBuildMakes PROPERTIES TIMEOUT 300 LABELS long)
+
 # A full disk under a checkpoint, a record and a catalog: exit code 3, one-line message, no
 # signal, nothing half-written left, and a resume once there is space again (a tmpfs; skipped
 # where none can be mounted).
