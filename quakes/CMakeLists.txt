@@ -32,7 +32,8 @@ add_library(quakes_core STATIC
   app/stats_command.cpp
   app/summary_command.cpp
   app/export_command.cpp
-  app/diagram_command.cpp)
+  app/diagram_command.cpp
+  app/point.cpp)
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
 # nlohmann-json is public: quakes/io/json.h hands its type to the commands; libcrypto is

@@ -1,8 +1,9 @@
 // quakes/app/diagram_command.cpp -- `quakes diagram RECORD...`: every record analysed as
 // `quakes summary` does, its numbers grouped into state-diagram points (analysis/diagram.h)
 // and written as one CSV row per point.
-#include <charconv>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -10,61 +11,13 @@
 #include "quakes/analysis/errors.h"
 #include "quakes/app/analysis.h"
 #include "quakes/app/commands.h"
+#include "quakes/app/point.h"
 #include "quakes/app/report.h"
+#include "quakes/io/json.h"
+#include "quakes/io/sha256.h"
 
 namespace quakes {
 namespace {
-
-// The parameter that sets the friction of each contact model: the diagram's second axis
-// (none for frictionless contacts), a key of /parameters/contact.
-struct ControlAxis {
-  const char* model;
-  const char* name;
-  const char* key;
-};
-constexpr ControlAxis kControlAxes[] = {{"sh", "Sl", "slipperiness"}, {"ch", "mu0", "mu0"}, {"frictionless", "none", nullptr}};
-
-const ControlAxis& control_axis(const Run& r, const std::string& model) {
-  for (const ControlAxis& c : kControlAxes)
-    if (model == c.model) return c;
-  throw DataError(r.path + ": /parameters/contact/model is '" + model + "' (expected sh, ch or frictionless)");
-}
-
-std::uint64_t seed_of(const Run& r) {
-  const std::string& text = require_parameter(r, "protocol", "seed");
-  std::uint64_t v = 0;
-  const char* end = text.data() + text.size();
-  const auto res = std::from_chars(text.data(), end, v);
-  if (text.empty() || res.ec != std::errc() || res.ptr != end)
-    throw DataError(r.path + ": /parameters/protocol/seed is '" + text + "', not a non-negative integer");
-  return v;
-}
-
-// One run's row of the diagram: where it sits (its parameters) and what summary finds.
-RunPoint run_point(const Analysis& a, const Options& o) {
-  const Run& r = a.run;
-  RunPoint p;
-  p.file = r.path;
-  p.phi = parameter_number(r, "derived", "phi");
-  p.model = require_parameter(r, "contact", "model");
-  const ControlAxis& axis = control_axis(r, p.model);
-  p.control_name = axis.name;
-  p.control = axis.key ? parameter_number(r, "contact", axis.key) : 0.0;
-  p.wall_speed = parameter_number(r, "protocol", "wall_speed");
-  p.seed = seed_of(r);
-  p.mean_nC = a.steady.final_nC.mean;
-  p.mean_rhoEE = a.steady.final_rhoEE.mean;
-  p.corr = a.inc.corr;
-  p.cdf0 = a.inc.cdf_at_zero;
-  p.frac_below = frac_below(a.inc.x, -0.1);
-  p.n_type1 = a.det.n_type1;
-  p.n_type2 = a.det.n_type2;
-  p.regime = regime_name(regime_of(a, o).regime);
-  p.steady = a.steady.steady;
-  p.quasi_static = a.qs.quasi_static;
-  p.strain_span = r.strain.back() - r.strain.front();
-  return p;
-}
 
 const char* kDiagramColumns =
     "phi,phi_mean,model,control_name,control,wall_speed,n_seeds,mean_nC,se_nC,mean_rhoEE,se_rhoEE,corr_drho_dn,se_corr_drho_dn,"
@@ -85,23 +38,79 @@ std::string diagram_row(const GridPoint& g) {
          cell(g.strain_span_min) + seeds + "\n";
 }
 
+// The summaries of one diagram must come from one analysis: their "parameters" (without the
+// per-run "derived" part) are compared with the first summary's.
+Json analysis_parameters(const Json& summary, const std::string& file) {
+  const auto it = summary.find("parameters");
+  if (it == summary.end() || !it->is_object()) throw DataError(file + ": summary has no \"parameters\" object");
+  Json p = *it;
+  p.erase("derived");
+  return p;
+}
+
+// Every JSON object (one per non-empty line) of a `quakes summary --json` output.
+std::vector<Json> read_summaries(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the summary");
+  std::vector<Json> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    Json j = Json::parse(line, nullptr, false);
+    if (j.is_discarded()) throw DataError(path + ": line " + std::to_string(out.size() + 1) + " is not JSON");
+    out.push_back(std::move(j));
+  }
+  if (out.empty()) throw DataError(path + ": no summary in the file");
+  return out;
+}
+
+std::string diagram_text(const Options& o, const std::vector<RunPoint>& runs, const std::string& inputs,
+                         const std::string& parameters) {
+  const std::vector<GridPoint> points = group_runs(runs);
+  std::string s = "# quakes diagram, toolkit " + toolkit_version() + "\n# " + (o.from_summaries ? "summaries" : "records") +
+                  ": " + std::to_string(runs.size()) + ", grid points: " + std::to_string(points.size()) +
+                  "\n# a row per (phi on 4 decimals, model, control value): means over seeds, se = sd / sqrt(n) "
+                  "(nan for one seed)\n" +
+                  inputs + parameters + kDiagramColumns + "\n";
+  for (const GridPoint& g : points) s += diagram_row(g);
+  return s;
+}
+
 }  // namespace
 
 void cmd_diagram(const Options& o) {
   std::vector<RunPoint> runs;
   std::string inputs;
-  for (const std::string& path : o.inputs) {
-    const Analysis a = analyse(path, o, true);
-    runs.push_back(run_point(a, o));
-    inputs += "# input " + path + " (sha256 " + a.id.sha256 + ", " + std::to_string(a.id.bytes) + " bytes)\n";
+  if (!o.from_summaries) {
+    for (const std::string& path : o.inputs) {
+      const Analysis a = analyse(path, o, true);
+      runs.push_back(run_point(a, o));
+      inputs += "# input " + path + " (sha256 " + a.id.sha256 + ", " + std::to_string(a.id.bytes) + " bytes)\n";
+    }
+    emit(o, diagram_text(o, runs, inputs, csv_parameter_lines(option_parameters(o, o.det, o.reg, o.steady))));
+    return;
   }
-  const std::vector<GridPoint> points = group_runs(runs);
-  std::string s = "# quakes diagram, toolkit " + toolkit_version() + "\n# records: " + std::to_string(runs.size()) +
-                  ", grid points: " + std::to_string(points.size()) + "\n# a row per (phi on 4 decimals, model, control value): means over seeds, se = sd / sqrt(n) "
-                  "(nan for one seed)\n" +
-                  inputs + csv_parameter_lines(option_parameters(o, o.det, o.reg, o.steady)) + kDiagramColumns + "\n";
-  for (const GridPoint& g : points) s += diagram_row(g);
-  emit(o, s);
+  Json first_params;
+  std::string first_file;
+  for (const std::string& path : o.inputs) {
+    const std::string sha = sha256_file(path);
+    for (const Json& j : read_summaries(path)) {
+      runs.push_back(point_from_json(j, path));
+      const Json params = analysis_parameters(j, path);
+      if (first_file.empty()) {
+        first_params = params;
+        first_file = path;
+      } else if (params != first_params) {
+        throw InputError(path + ": its analysis parameters differ from those of " + first_file +
+                         " (a diagram combines summaries made with the same quakes options)");
+      }
+      const auto rec = j.find("input_sha256");
+      inputs += "# input " + path + " (sha256 " + sha + "), summary of " + j.value("input", std::string("?")) +
+                " (sha256 " + (rec != j.end() && rec->is_string() ? rec->get<std::string>() : std::string("?")) +
+                "), toolkit " + j.value("toolkit_version", std::string("?")) + "\n";
+    }
+  }
+  emit(o, diagram_text(o, runs, inputs, "# analysis parameters (from the summaries): " + json_text(first_params) + "\n"));
 }
 
 }  // namespace quakes

@@ -124,6 +124,9 @@ po::options_description general_options(Options& o) {
         "cdf", po::value(&o.cdf_out), "CSV of the CDF of drho_EE/mean(rho_EE) to write");
   if (c == "catalog") general.add_options()("csv", po::value(&o.csv_out), "CSV twin (default: output with .csv)");
   if (c == "summary") general.add_options()("json", po::bool_switch(&o.json), "one JSON object per run");
+  if (c == "diagram")
+    general.add_options()("summaries", po::bool_switch(&o.from_summaries),
+                          "the inputs are `quakes summary --json` files, not records (their analysis options apply)");
   if (c == "export")
     general.add_options()("event", po::value(&o.event), "the event to export (its index in `quakes detect`, from 0)")(
         "all", po::bool_switch(&o.all_events), "export every event that has snapshots on both sides");

@@ -22,6 +22,7 @@ struct Options {
   std::string series_out, cdf_out;  // increments --series, --cdf
   std::string csv_out;              // catalog --csv (default: output with .csv)
   bool json = false;                // summary --json
+  bool from_summaries = false;      // diagram --summaries: inputs are summary JSON files
   std::int64_t event = -1;          // export --event (-1: not given)
   bool all_events = false;          // export --all
   bool help = false;

@@ -8,6 +8,7 @@
 
 #include "quakes/app/analysis.h"
 #include "quakes/app/commands.h"
+#include "quakes/app/point.h"
 #include "quakes/app/report.h"
 
 namespace quakes {
@@ -49,8 +50,9 @@ Json quasi_static_json(const QuasiStatic& q) {
   return j;
 }
 
-Json summary_json(const Analysis& a, const RegimeResult& g, const std::vector<ParamEntry>& ps) {
+Json summary_json(const Analysis& a, const Options& o, const RegimeResult& g, const std::vector<ParamEntry>& ps) {
   Json j = json_input(a);
+  j["point"] = point_json(run_point(a, o));
   j["n_events"] = a.det.events.size();
   j["n_type1"] = a.det.n_type1;
   j["n_type2"] = a.det.n_type2;
@@ -103,7 +105,7 @@ void cmd_summary(const Options& o) {
   for (const std::string& path : o.inputs) {
     const Analysis a = analyse(path, o, true);
     const RegimeResult g = regime_of(a, o);
-    if (o.json) text += json_text(summary_json(a, g, parameters_of(o, a, true, o.det, o.reg, o.steady))) + "\n";
+    if (o.json) text += json_text(summary_json(a, o, g, parameters_of(o, a, true, o.det, o.reg, o.steady))) + "\n";
     else text += summary_line(a, g);
   }
   emit(o, text);
