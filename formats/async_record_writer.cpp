@@ -214,6 +214,11 @@ void AsyncRecordWriter::close() {
 
 AsyncRecordWriter::Mode AsyncRecordWriter::mode() const { return m_impl->mode; }
 
+RecordCounts AsyncRecordWriter::flushed_counts() const {
+  std::lock_guard lk(m_impl->m);  // the worker is idle after flush(); the lock orders its writes before this read
+  return m_impl->writer->flushed_counts();
+}
+
 std::size_t AsyncRecordWriter::peak_queued_bytes() const {
   std::lock_guard lk(m_impl->m);
   return m_impl->peak_bytes;

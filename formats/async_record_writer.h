@@ -51,6 +51,8 @@ class AsyncRecordWriter {
   void append_snapshot(Snapshot&& s);       // queues s itself
   // Returns when everything queued before it is written and flushed (durable).
   void flush();
+  // The rows the last flush() made durable; call it after flush(), while nothing is queued.
+  RecordCounts flushed_counts() const;
   // Writes what is queued, then closes the record, throwing what failed. Later calls throw.
   void close();
 

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "formats/h5.h"
+#include "formats/sha256.h"
 
 namespace formats {
 namespace {
@@ -71,16 +72,41 @@ void check_sizes(const std::string& path, const CheckpointData& c) {
 }
 
 template <class T>
+std::string bytes_sha256(const std::vector<T>& v) {
+  return sha256_hex(std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)));
+}
+
+// Every root scalar but the checksum itself, in a fixed order, as exact bytes: what
+// scalars_sha256 covers.
+std::string scalar_bytes(const CheckpointData& c) {
+  std::string b;
+  auto text = [&](const std::string& s) { b += std::to_string(s.size()) + ":" + s + ";"; };
+  auto raw = [&](const auto& v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  text(c.creator_version);
+  text(c.config_text);
+  text(c.rng_state);
+  text(c.run_id);
+  raw(c.step), raw(c.time), raw(c.stage), raw(c.stage_step), raw(c.n_mobile);
+  raw(c.bottom_x_offset), raw(c.top_x_offset), raw(c.top_z), raw(c.strain), raw(c.box_x), raw(c.box_y);
+  raw(c.dt), raw(c.interval_steps_left), raw(c.intervals_done);
+  raw(c.record_samples), raw(c.record_frames), raw(c.record_contacts), raw(c.held_slot);
+  const std::int64_t n = static_cast<std::int64_t>(c.id.size()), h = static_cast<std::int64_t>(c.hist_i.size());
+  raw(n), raw(h);
+  return b;
+}
+
+template <class T>
 void put(h5::File& f, CheckpointDataset k, const std::vector<T>& v, const Sizes& z) {
   const DatasetSpec& s = kCheckpointDatasets[k];
   h5::Dataset d = f.create_fixed(s.path, s.type, expected_dims(s.shape, z));
   d.set_string_attr(kAttrUnit, s.unit);
   d.set_string_attr(kAttrDescription, s.description);
+  d.set_string_attr(kAttrSha256, bytes_sha256(v));
   d.write_all(v.data(), v.size());
 }
 
 template <class T>
-std::vector<T> get(const h5::File& f, CheckpointDataset k, const Sizes& z) {
+std::vector<T> get(const h5::File& f, CheckpointDataset k, const Sizes& z, bool checked) {
   const DatasetSpec& s = kCheckpointDatasets[k];
   h5::Dataset d = f.open_dataset(s.path);
   d.check_type(s.type);
@@ -89,7 +115,14 @@ std::vector<T> get(const h5::File& f, CheckpointDataset k, const Sizes& z) {
     d.fail("shape " + h5::dims_text(dims) + ", expected " + h5::dims_text(want) + " = " + shape_name(s.shape) + " with N = " +
            std::to_string(z.n) + " (" + scalar_name(kCkNSpheres) + "), H = " + std::to_string(z.h) + " (" +
            scalar_name(kCkNHistory) + ")");
-  return d.read_all<T>();
+  std::vector<T> v = d.read_all<T>();
+  if (checked) {
+    if (!d.has_attribute(kAttrSha256)) d.fail(std::string("no ") + kAttrSha256 + " attribute (required in version 2)");
+    if (d.string_attr(kAttrSha256) != bytes_sha256(v))
+      d.fail("its values do not match their SHA-256: the checkpoint is damaged (restore it from a copy, or resume "
+             "from another checkpoint)");
+  }
+  return v;
 }
 
 void write_file(const std::string& tmp, const CheckpointData& c) {
@@ -116,6 +149,12 @@ void write_file(const std::string& tmp, const CheckpointData& c) {
   f.set_double_attr(optional_name(kCkDt), c.dt);
   f.set_int_attr(optional_name(kCkIntervalLeft), c.interval_steps_left, DType::kInt64);
   f.set_int_attr(optional_name(kCkIntervalsDone), c.intervals_done, DType::kInt64);
+  f.set_string_attr(optional_name(kCkRunId), c.run_id);
+  f.set_int_attr(optional_name(kCkRecordSamples), c.record_samples, DType::kInt64);
+  f.set_int_attr(optional_name(kCkRecordFrames), c.record_frames, DType::kInt64);
+  f.set_int_attr(optional_name(kCkRecordContacts), c.record_contacts, DType::kInt64);
+  f.set_int_attr(optional_name(kCkHeldSlot), c.held_slot, DType::kInt32);
+  f.set_string_attr(optional_name(kCkScalarsSha256), sha256_hex(scalar_bytes(c)));
   for_each_array(c, [&](CheckpointDataset k, const char*, const auto& v) { put(f, k, v, z); });
   f.flush();
   f.close();
@@ -143,7 +182,7 @@ void write_checkpoint(const std::string& path, const CheckpointData& c) {
   h5::sync_path(dir.empty() ? "." : dir.string(), "the checkpoint directory");
 }
 
-CheckpointData read_checkpoint(const std::string& path) {
+static CheckpointData read_checkpoint_unchecked(const std::string& path) {
   h5::File f = h5::File::open_read(path);
   if (!f.has_attribute(kAttrSchemaName))
     f.fail(std::string("not a shearsim checkpoint: root attribute '") + kAttrSchemaName + "' is missing (expected '" +
@@ -156,10 +195,11 @@ CheckpointData read_checkpoint(const std::string& path) {
     f.fail(std::string("root attribute '") + kAttrSchemaVersion + "' is missing (expected " +
            std::to_string(kCheckpointSchemaVersion) + ")");
   const std::int64_t version = f.int_attr(kAttrSchemaVersion);
-  if (version != kCheckpointSchemaVersion)
+  if (version != 1 && version != kCheckpointSchemaVersion)
     f.fail(std::string(kAttrSchemaVersion) + ": expected " + std::to_string(kCheckpointSchemaVersion) + ", found " +
-           std::to_string(version) + " (this build reads " + kCheckpointSchemaName + " version " +
-           std::to_string(kCheckpointSchemaVersion) + " only)");
+           std::to_string(version) + " (this build reads " + kCheckpointSchemaName + " versions 1 and " +
+           std::to_string(kCheckpointSchemaVersion) + ")");
+  const bool v2 = version >= 2;
 
   CheckpointData c;
   c.creator_version = f.string_attr(scalar_name(kCkCreatorVersion));
@@ -186,6 +226,17 @@ CheckpointData read_checkpoint(const std::string& path) {
   if (f.has_attribute(optional_name(kCkDt))) c.dt = f.double_attr(optional_name(kCkDt));
   if (f.has_attribute(optional_name(kCkIntervalLeft))) c.interval_steps_left = f.int_attr(optional_name(kCkIntervalLeft));
   if (f.has_attribute(optional_name(kCkIntervalsDone))) c.intervals_done = f.int_attr(optional_name(kCkIntervalsDone));
+  if (v2) {
+    for (CheckpointOptionalScalar k : {kCkRunId, kCkRecordSamples, kCkRecordFrames, kCkRecordContacts, kCkHeldSlot, kCkScalarsSha256})
+      if (!f.has_attribute(optional_name(k))) f.fail(std::string("root attribute '") + optional_name(k) + "' is missing (required in version 2)");
+    c.run_id = f.string_attr(optional_name(kCkRunId));
+    c.record_samples = f.int_attr(optional_name(kCkRecordSamples));
+    c.record_frames = f.int_attr(optional_name(kCkRecordFrames));
+    c.record_contacts = f.int_attr(optional_name(kCkRecordContacts));
+    c.held_slot = static_cast<std::int32_t>(f.int_attr(optional_name(kCkHeldSlot)));
+    if (c.held_slot < -1 || c.held_slot > 1)
+      f.fail(std::string(optional_name(kCkHeldSlot)) + ": expected -1, 0 or 1, found " + std::to_string(c.held_slot));
+  }
   if (!(c.dt >= 0) || c.interval_steps_left < 0 || c.intervals_done < 0)
     f.fail(std::string("step control: ") + optional_name(kCkDt) + " = " + std::to_string(c.dt) + ", " +
            optional_name(kCkIntervalLeft) + " = " + std::to_string(c.interval_steps_left) + ", " +
@@ -200,9 +251,23 @@ CheckpointData read_checkpoint(const std::string& path) {
     z.a = dims[0];
   }
   for_each_array(c, [&](CheckpointDataset k, const char*, auto& v) {
-    v = get<typename std::decay_t<decltype(v)>::value_type>(f, k, z);
+    v = get<typename std::decay_t<decltype(v)>::value_type>(f, k, z, v2);
   });
+  if (v2 && f.string_attr(optional_name(kCkScalarsSha256)) != sha256_hex(scalar_bytes(c)))
+    f.fail(std::string("its root attributes (step, time, configuration, ...) do not match ") + optional_name(kCkScalarsSha256) +
+           ": the checkpoint is damaged or was edited (restore it from a copy, or resume from another checkpoint)");
   return c;
+}
+
+CheckpointData read_checkpoint(const std::string& path) {
+  try {
+    return read_checkpoint_unchecked(path);
+  } catch (const FormatError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // a damaged file can make HDF5 report absurd sizes (bad_alloc, length_error)
+    throw FormatError(path + ": cannot read the checkpoint (" + e.what() + "): the file is damaged");
+  }
 }
 
 }  // namespace formats

@@ -4,7 +4,8 @@
 // spins, forces and torques of the last evaluation, every contact's tangential history,
 // wall kinematics, the random generator state, the protocol stage and step counters, and the
 // resolved configuration text. Written to "<path>.tmp" and renamed, so an existing checkpoint
-// is never left half-overwritten.
+// is never left half-overwritten. Every array carries the SHA-256 of its values and the root
+// the SHA-256 of the other scalars; read_checkpoint verifies them and names what differs.
 #pragma once
 
 #include <cstdint>
@@ -43,6 +44,10 @@ struct CheckpointData {
   double dt = 0;                      // s, the next step's dt; 0: take it from config_text
   std::int64_t interval_steps_left = 0;  // integration.dt = auto only
   std::int64_t intervals_done = 0;       // integration.dt = auto only
+  // run identity and what the record held when this was written (version 2; older: "" and -1)
+  std::string run_id;
+  std::int64_t record_samples = -1, record_frames = -1, record_contacts = -1;
+  std::int32_t held_slot = -1;  // <path>.held-a.h5 (0) or -b (1) holds the event windows' snapshots; -1: none
 };
 
 void write_checkpoint(const std::string& path, const CheckpointData& c);  // throws FormatError

@@ -130,14 +130,23 @@ void for_each_particle_field(Snap& s, F&& f) {
   f(kDsAngularVelocity, "spin", s.spin);
 }
 
+// Rows of a record: samples, snapshots (frames) and contact rows of all snapshots.
+struct RecordCounts {
+  std::int64_t samples = 0, frames = 0, contacts = 0;
+};
+
 class RecordWriter {
  public:
   // Creates (truncates) path and writes the header. Throws FormatError.
   RecordWriter(const std::string& path, const RecordHeader& header);
-  // Reopens an existing record to continue a resumed run: checks the schema, then drops
-  // every sample and snapshot with step > last_step, so that the continued file equals the
-  // file of an uninterrupted run.
-  static std::unique_ptr<RecordWriter> resume(const std::string& path, std::int64_t last_step);
+  // Reopens an existing record to continue a resumed run: checks the schema, then keeps
+  // exactly the rows `keep` says (what the record held when the checkpoint at last_step was
+  // written) and drops the rest, so that the continued file equals the file of an
+  // uninterrupted run. Throws FormatError when the record holds fewer rows than that, or
+  // when its last kept sample or snapshot lies past last_step (not this checkpoint's record).
+  // Without keep (checkpoints of version 1) it keeps the rows with step <= last_step.
+  static std::unique_ptr<RecordWriter> resume(const std::string& path, std::int64_t last_step,
+                                              const RecordCounts* keep = nullptr);
   ~RecordWriter();  // flushes and closes
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
@@ -146,6 +155,8 @@ class RecordWriter {
   void append_sample(std::int64_t step, double time, const double* values, std::int32_t stage);
   void append_snapshot(const Snapshot& s);
   void flush();
+  // The rows made durable by the last flush (or the creation, or the resume).
+  RecordCounts flushed_counts() const;
   // Flushes and closes, throwing FormatError on failure (added: the destructor does the
   // same but can only report a failure on stderr). Further calls other than close() throw.
   void close();

@@ -25,6 +25,7 @@ struct RecordWriter::Impl {
   std::array<h5::Dataset, kObsCount> obs;
   hsize_t n_particles = 0;
   Counts written;  // complete rows in the file (samples: not counting the buffer)
+  Counts flushed;  // rows the last flush made durable
   std::vector<std::int64_t> buf_step;
   std::vector<double> buf_time;
   std::vector<std::int32_t> buf_stage;
@@ -87,6 +88,7 @@ struct RecordWriter::Impl {
                                  static_cast<std::int64_t>(written.contacts)};
       ds[kDsFlushedCounts].write_all(c, 3);
       file.flush();
+      flushed = written;
     } catch (const FormatError&) {
       flush_failed = true;
       throw;
@@ -116,7 +118,37 @@ RecordWriter::RecordWriter(const std::string& path, const RecordHeader& header) 
   m_impl->flush();
 }
 
-std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std::int64_t last_step) {
+namespace {
+
+// The rows a checkpoint says its record held: all present, none past the checkpoint's step,
+// and the contact rows those of the kept snapshots. Replaces keep by them.
+void check_kept(const std::string& path, const OpenRecord& src, const std::vector<std::int64_t>& sample_steps,
+                std::int64_t last_step, const RecordCounts& want, Counts& keep) {
+  auto refuse = [&](const std::string& why) {
+    throw FormatError(path + ": this record does not belong to the checkpoint at step " + std::to_string(last_step) +
+                      ": " + why + " (a record of another run, or one cut short after the checkpoint was written)");
+  };
+  if (want.samples < 0 || want.frames < 0 || want.contacts < 0) refuse("the checkpoint holds negative row counts");
+  const Counts w{static_cast<hsize_t>(want.samples), static_cast<hsize_t>(want.frames), static_cast<hsize_t>(want.contacts)};
+  if (w.samples > src.counts.samples || w.frames > src.counts.frames || w.contacts > src.counts.contacts)
+    refuse("it holds " + std::to_string(src.counts.samples) + " samples, " + std::to_string(src.counts.frames) +
+           " snapshots and " + std::to_string(src.counts.contacts) + " contact rows, the checkpoint expects at least " +
+           std::to_string(w.samples) + ", " + std::to_string(w.frames) + " and " + std::to_string(w.contacts));
+  if (w.samples > 0 && sample_steps[w.samples - 1] > last_step)
+    refuse("its sample " + std::to_string(w.samples - 1) + " is at step " + std::to_string(sample_steps[w.samples - 1]));
+  if (w.frames > 0 && src.snap_step[w.frames - 1] > last_step)
+    refuse("its snapshot " + std::to_string(w.frames - 1) + " is at step " + std::to_string(src.snap_step[w.frames - 1]));
+  const hsize_t contacts = w.frames ? static_cast<hsize_t>(src.contact_offset[w.frames - 1] + src.contact_count[w.frames - 1]) : 0;
+  if (contacts != w.contacts)
+    refuse("its first " + std::to_string(w.frames) + " snapshots hold " + std::to_string(contacts) +
+           " contact rows, the checkpoint says " + std::to_string(w.contacts));
+  keep = w;
+}
+
+}  // namespace
+
+std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std::int64_t last_step,
+                                                   const RecordCounts* want) {
   // A record left by a killed SWMR writer cannot be reopened for writing (its superblock
   // still says "open by a writer"), so the kept part is copied into a fresh file that then
   // replaces the old one; the copy is also what shrinks it.
@@ -130,6 +162,7 @@ std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std:
     keep.contacts = keep.frames ? static_cast<hsize_t>(src.contact_offset[keep.frames - 1] +
                                                        src.contact_count[keep.frames - 1])
                                 : 0;
+    if (want) check_kept(path, src, sample_steps, last_step, *want, keep);
     h5::File dst = h5::File::create(tmp);
     create_layout(dst, src.header);
     for (std::size_t k = 0; k < kRecordDatasetCount; ++k) {
@@ -167,6 +200,7 @@ std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std:
   impl->path = path;
   impl->file = h5::File::open_write(path);
   impl->attach(keep);
+  impl->flushed = keep;
   if (keep.samples) {
     impl->have_sample = true;
     impl->last_sample_step = impl->ds[kDsSampleStep].read_rows<std::int64_t>(keep.samples - 1, 1)[0];
@@ -190,6 +224,11 @@ RecordWriter::~RecordWriter() {
 }
 
 void RecordWriter::close() { m_impl->close(); }
+
+RecordCounts RecordWriter::flushed_counts() const {
+  const Counts& c = m_impl->flushed;
+  return {static_cast<std::int64_t>(c.samples), static_cast<std::int64_t>(c.frames), static_cast<std::int64_t>(c.contacts)};
+}
 
 const std::string& RecordWriter::path() const { return m_impl->path; }
 

@@ -17,7 +17,9 @@ namespace formats {
 inline constexpr const char* kRecordSchemaName = "shearsim-record";
 inline constexpr int kRecordSchemaVersion = 1;
 inline constexpr const char* kCheckpointSchemaName = "shearsim-checkpoint";
-inline constexpr int kCheckpointSchemaVersion = 1;
+// Version 2 added the run identity, the record's rows at the checkpoint, the held snapshots'
+// slot and the contents' checksums (all required in 2); version 1 files still read.
+inline constexpr int kCheckpointSchemaVersion = 2;
 
 // The values of /observables/stage/value: the protocol stage of each sample row (SPEC section 3).
 // The toolkit analyses only the shear stage's rows.
@@ -401,6 +403,12 @@ enum CheckpointOptionalScalar : std::size_t {
   kCkDt,
   kCkIntervalLeft,
   kCkIntervalsDone,
+  kCkRunId,
+  kCkRecordSamples,
+  kCkRecordFrames,
+  kCkRecordContacts,
+  kCkHeldSlot,
+  kCkScalarsSha256,
   kCheckpointOptionalScalarCount
 };
 
@@ -409,7 +417,19 @@ inline constexpr std::array<AttributeSpec, kCheckpointOptionalScalarCount> kChec
     {"interval_steps_left", AType::kInt64, "1",
      "integration.dt = auto: steps left in the current sample interval (0: the next step starts one)"},
     {"intervals_done", AType::kInt64, "1", "integration.dt = auto: sample intervals done in the current stage"},
+    // version 2 (required there)
+    {"run_id", AType::kString, "", "identity of the run, also in its record's /parameters/run/run_id"},
+    {"record_samples", AType::kInt64, "1", "sample rows of the record when this checkpoint was written (-1: no record)"},
+    {"record_frames", AType::kInt64, "1", "snapshots of the record when this checkpoint was written (-1: no record)"},
+    {"record_contacts", AType::kInt64, "1", "contact rows of the record when this checkpoint was written (-1: no record)"},
+    {"held_slot", AType::kInt32, "1",
+     "held snapshots of the event windows in <checkpoint>.held-a.h5 (0) or .held-b.h5 (1); -1: none"},
+    {"scalars_sha256", AType::kString, "",
+     "SHA-256 of every other root attribute's value (each array has its own in its sha256 attribute)"},
 }};
+
+// Attribute of every checkpoint array (version 2): the SHA-256 of its values' bytes.
+inline constexpr const char* kAttrSha256 = "sha256";
 
 }  // namespace formats
 

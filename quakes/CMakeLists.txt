@@ -15,7 +15,6 @@ add_library(quakes_core STATIC
   analysis/stats.cpp
   analysis/diagram.cpp
   io/run.cpp
-  io/sha256.cpp
   io/json.cpp
   io/output.cpp
   io/catalog_export.cpp
@@ -36,10 +35,9 @@ add_library(quakes_core STATIC
   app/point.cpp)
 target_include_directories(quakes_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(quakes_core SYSTEM PRIVATE ${FFTW3_INCLUDE})
-# nlohmann-json is public: quakes/io/json.h hands its type to the commands; libcrypto is
-# seen only by io/sha256.cpp.
+# nlohmann-json is public: quakes/io/json.h hands its type to the commands.
 target_link_libraries(quakes_core PUBLIC common formats PkgConfig::PLFIT ${FFTW3_LIB} Boost::program_options
-  nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+  nlohmann_json::nlohmann_json)
 target_include_directories(quakes_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(quakes_core code_version)
 

@@ -22,6 +22,7 @@ add_library(simcore STATIC
   protocol/scene.cpp
   protocol/protocol.cpp
   app/run.cpp
+  app/outputs.cpp
   app/accuracy.cpp)
 target_include_directories(simcore PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(simcore PUBLIC common formats Eigen3::Eigen Boost::program_options Threads::Threads)

@@ -1,15 +1,9 @@
-// quakes/io/sha256.h -- SHA-256 of a byte string or a file (OpenSSL's libcrypto), as 64
-// lowercase hex digits: the input checksum stored in every catalog, comparable with `sha256sum`.
+// quakes/io/sha256.h -- the toolkit's name for formats/sha256.h (SHA-256 as 64 hex digits).
 #pragma once
 
-#include <cstdint>
-#include <string>
+#include "formats/sha256.h"
 
 namespace quakes {
-
-std::string sha256_hex(const std::string& bytes);
-// Reads the file in blocks; throws formats::FormatError if it cannot be read. bytes_read
-// receives its size.
-std::string sha256_file(const std::string& path, std::int64_t* bytes_read = nullptr);
-
+using formats::sha256_file;
+using formats::sha256_hex;
 }  // namespace quakes

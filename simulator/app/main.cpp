@@ -1,15 +1,21 @@
-// shearsim -- command-line entry: parse, run, report. Exit codes: 0 done, 2 bad input,
+// shearsim -- command-line entry: parse, run, report. Exit codes: 0 done, 2 bad input (or an
+// output that another run is writing),
 // 3 file error, 4 numerical trouble (the message names the checkpoint to inspect), 1 other.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include "formats/file_lock.h"
 #include "formats/record.h"
 #include "simulator/app/accuracy.h"
 #include "simulator/app/run.h"
 #include "simulator/start/start_file.h"
 
 int main(int argc, char** argv) {
+  // A file past the size limit (ulimit -f) must fail its write (EFBIG, a file error with a
+  // message), not kill the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     if (argc > 1 && std::string(argv[1]) == "accuracy") {
       bool help = false;
@@ -54,6 +60,9 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "shearsim: %s\n", e.what());
+    return 2;
+  } catch (const formats::LockHeld& e) {
     std::fprintf(stderr, "shearsim: %s\n", e.what());
     return 2;
   } catch (const formats::FormatError& e) {

@@ -10,11 +10,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <ctime>
 #include <map>
+#include <random>
 #include <regex>
 #include <sstream>
 
 #include "formats/checkpoint.h"
+#include "formats/file_lock.h"
+#include "simulator/app/outputs.h"
 #include "formats/record.h"
 #include "simulator/protocol/scene.h"
 #include "simulator/core/text.h"
@@ -31,12 +35,14 @@ std::vector<std::string> split_lines(const std::string& s) {
   return out;
 }
 
-formats::RecordHeader make_header(const Config& c, const std::string& ini, const Particles& p, const Box& box) {
+formats::RecordHeader make_header(const Config& c, const std::string& ini, const Particles& p, const Box& box,
+                                  const std::string& run_id) {
   formats::RecordHeader h;
   h.creator = "shearsim";
   h.creator_version = CODE_VERSION;
   h.config_text = ini;
   h.parameters = parameter_list(c);
+  h.parameters.push_back({"run", "run_id", run_id, ""});
   h.id = p.id;
   h.type = p.type;
   h.radius = p.radius;
@@ -45,6 +51,22 @@ formats::RecordHeader make_header(const Config& c, const std::string& ini, const
   h.box_y = box.ly;
   return h;
 }
+
+// A new run's identity: its start time (UTC) and 64 random bits, in its record and every
+// checkpoint, so that a resume can tell its own record from another run's.
+std::string new_run_id() {
+  char when[32] = "unknown-time";
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  if (gmtime_r(&t, &tm)) std::strftime(when, sizeof when, "%Y%m%dT%H%M%SZ", &tm);
+  std::random_device rd;
+  const std::uint64_t bits = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bits));
+  return std::string(when) + "-" + hex;
+}
+
+bool recording(const Config& c) { return c.sample_every > 0 || c.snapshot_every > 0; }
 
 }  // namespace
 
@@ -110,6 +132,10 @@ std::string dry_run_text(const Cli& cli) {
   const double probe = 1e-12;
   auto e = make_engine(s.p, s.box, s.walls, probe, c.skin, c.max_overlap_ratio, c.contact);
   const double dt_limit = e->bound_dt();
+  check_output_paths(c, recording(c), cli.config_file, "");
+  // every refusal of the run: make_engine at the run's dt refuses a dt past the limit
+  make_engine(s.p, s.box, s.walls, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact);
+  if (c.dt_auto) auto_dt_cap(c, *e);
   std::ostringstream o;
   o << "# shearsim --dry-run: resolved options\n" << cli.resolved_ini << "\n# derived\n[derived]\n";
   auto line = [&](const char* key, double v, const char* unit) {
@@ -162,8 +188,10 @@ namespace {
 
 // What run_simulation starts from: a new scene or a checkpoint, with its recorder.
 struct RunStart {
+  std::vector<formats::FileLock> locks;  // first: released after everything else is closed
   Config c;
   std::string ini;
+  std::string run_id;
   std::unique_ptr<Engine> engine;
   std::unique_ptr<Recorder> rec;
   RunState rs;
@@ -179,7 +207,61 @@ struct EventState {
   std::vector<formats::Snapshot> held;
 };
 
-EventState event_state(const std::string& record, const std::string& checkpoint, std::int64_t step) {
+std::string run_id_of(const formats::RecordHeader& h) {
+  for (const formats::Parameter& p : h.parameters)
+    if (p.section == "run" && p.key == "run_id") return p.value;
+  return "";
+}
+
+// The record a checkpoint continues must be that run's: the same run identity.
+void check_record_identity(const std::string& record, const std::string& checkpoint, const formats::CheckpointData& ck) {
+  if (ck.run_id.empty()) return;  // version 1 checkpoints carry none
+  const formats::RecordReader rd(record);
+  const std::string id = run_id_of(rd.header());
+  if (id != ck.run_id)
+    throw formats::FormatError(record + ": this record belongs to another run (run_id '" + id + "') than the checkpoint " +
+                               checkpoint + " (run_id '" + ck.run_id + "'); resume with the record the checkpoint was "
+                               "written with, or start a new run");
+}
+
+// The held snapshots of a checkpoint: version 2 names its slot (-1: none), and the file must
+// be there and be that checkpoint's; version 1 had one file, used when it matches.
+std::vector<formats::Snapshot> held_snapshots(const std::string& checkpoint, const formats::CheckpointData& ck) {
+  std::vector<formats::Snapshot> out;
+  if (ck.run_id.empty()) {
+    const std::string held = Recorder::held_path_v1(checkpoint);
+    std::error_code ec;
+    if (!std::filesystem::exists(held, ec)) {
+      std::fprintf(stderr, "shearsim: %s is missing: a window opening within output.event_window_before strain of "
+                           "the resume lacks the snapshots before it\n", held.c_str());
+      return out;
+    }
+    const formats::RecordReader h(held);
+    if (h.parameter("held", "checkpoint_step").value != std::to_string(ck.step)) {
+      std::fprintf(stderr, "shearsim: %s belongs to another checkpoint (step %s, this one %lld): its held snapshots "
+                           "are not used\n", held.c_str(), h.parameter("held", "checkpoint_step").value.c_str(),
+                   static_cast<long long>(ck.step));
+      return out;
+    }
+    for (std::size_t k = 0; k < h.n_snapshots(); ++k) out.push_back(h.snapshot(k));
+    return out;
+  }
+  if (ck.held_slot < 0) return out;
+  const std::string held = Recorder::held_path(checkpoint, ck.held_slot);
+  std::error_code ec;
+  if (!std::filesystem::exists(held, ec))
+    throw formats::FormatError(held + ": the held snapshots of checkpoint " + checkpoint +
+                               " are missing (they are written before it and removed only after a later one)");
+  const formats::RecordReader h(held);
+  if (h.parameter("held", "checkpoint_step").value != std::to_string(ck.step) || run_id_of(h.header()) != ck.run_id)
+    throw formats::FormatError(held + ": holds the snapshots of another checkpoint (step " +
+                               h.parameter("held", "checkpoint_step").value + ", run_id '" + run_id_of(h.header()) +
+                               "') than " + checkpoint + " (step " + std::to_string(ck.step) + ", run_id '" + ck.run_id + "')");
+  for (std::size_t k = 0; k < h.n_snapshots(); ++k) out.push_back(h.snapshot(k));
+  return out;
+}
+
+EventState event_state(const std::string& record, const std::string& checkpoint, const formats::CheckpointData& ck) {
   EventState st;
   {
     const formats::RecordReader rd(record);
@@ -189,27 +271,16 @@ EventState event_state(const std::string& record, const std::string& checkpoint,
                                st.header.parameters.end());
     const std::vector<std::int32_t> stage = rd.sample_stage();
     const formats::Series strain = rd.observable("strain"), n_C = rd.observable("n_C");
-    for (std::size_t k = 0; k < stage.size(); ++k)
-      if (stage[k] == kStageShear && strain.step[k] <= step) {
+    // the samples the record held at the checkpoint (version 1: those up to its step)
+    const std::size_t n = ck.record_samples >= 0 ? std::min<std::size_t>(static_cast<std::size_t>(ck.record_samples), stage.size())
+                                                 : stage.size();
+    for (std::size_t k = 0; k < n; ++k)
+      if (stage[k] == kStageShear && strain.step[k] <= ck.step) {
         st.strain.push_back(strain.value[k]);
         st.n_C.push_back(n_C.value[k]);
       }
   }
-  const std::string held = Recorder::held_path(checkpoint);
-  std::error_code ec;
-  if (!std::filesystem::exists(held, ec)) {
-    std::fprintf(stderr, "shearsim: %s is missing: a window opening within output.event_window_before strain of "
-                         "the resume lacks the snapshots before it\n", held.c_str());
-    return st;
-  }
-  const formats::RecordReader h(held);
-  if (h.parameter("held", "checkpoint_step").value != std::to_string(step)) {
-    std::fprintf(stderr, "shearsim: %s belongs to another checkpoint (step %s, this one %lld): its held snapshots "
-                         "are not used\n", held.c_str(), h.parameter("held", "checkpoint_step").value.c_str(),
-                 static_cast<long long>(step));
-    return st;
-  }
-  for (std::size_t k = 0; k < h.n_snapshots(); ++k) st.held.push_back(h.snapshot(k));
+  st.held = held_snapshots(checkpoint, ck);
   return st;
 }
 
@@ -218,6 +289,10 @@ void resume_start(const Cli& cli, RunStart& r) {
   check_resume_overrides(ck.config_text, split_lines(cli.resolved_ini));
   Config& c = r.c;
   c = checkpoint_config(ck.config_text, split_lines(cli.resolved_ini), &r.ini);
+  const bool rec_on = recording(c);
+  check_output_paths(c, rec_on, "", cli.resume);
+  r.locks = lock_outputs(c, rec_on, cli.command);
+  r.run_id = ck.run_id;
   r.generated = c.start_file.empty();
   r.engine = engine_from_checkpoint(ck, std::max(c.dt, c.dt_prepare), c.skin, c.max_overlap_ratio, c.contact,
                                     [&](Engine& e) {
@@ -233,15 +308,16 @@ void resume_start(const Cli& cli, RunStart& r) {
   r.rs.interval_left = ck.interval_steps_left;
   r.rs.intervals_done = ck.intervals_done;
   r.rs.audit.unpack(ck.accumulators);
-  const bool recording = c.sample_every > 0 || c.snapshot_every > 0;
+  if (rec_on) check_record_identity(c.output, cli.resume, ck);
   EventState events;
-  if (recording && c.event_snapshot_every > 0) events = event_state(c.output, cli.resume, ck.step);
+  if (rec_on && c.event_snapshot_every > 0) events = event_state(c.output, cli.resume, ck);
   std::unique_ptr<formats::RecordWriter> w;
-  if (recording) w = formats::RecordWriter::resume(c.output, ck.step);
+  const formats::RecordCounts keep{ck.record_samples, ck.record_frames, ck.record_contacts};
+  if (rec_on) w = formats::RecordWriter::resume(c.output, ck.step, ck.run_id.empty() ? nullptr : &keep);
   r.rec = std::make_unique<Recorder>(c, std::move(w));
-  if (recording && c.event_snapshot_every > 0) {
+  if (rec_on && c.event_snapshot_every > 0) {
     r.rec->set_header(events.header);
-    r.rec->restore_events(events.strain, events.n_C, std::move(events.held));
+    r.rec->restore_events(events.strain, events.n_C, std::move(events.held), ck.held_slot);
   }
 }
 
@@ -249,6 +325,9 @@ void fresh_start(const Cli& cli, RunStart& r) {
   Config& c = r.c;
   c = cli.config;
   r.ini = cli.resolved_ini;
+  check_output_paths(c, recording(c), cli.config_file, "");
+  r.locks = lock_outputs(c, recording(c), cli.command);
+  r.run_id = new_run_id();
   r.generated = c.start_file.empty();
   r.rng = Rng(static_cast<std::uint64_t>(c.seed));
   Scene s = r.generated ? generate_scene(c, r.rng) : scene_from_file(c);
@@ -260,8 +339,8 @@ void fresh_start(const Cli& cli, RunStart& r) {
   e.spin_us = c.spin_us;
   e.setup_forces();
   std::unique_ptr<formats::RecordWriter> w;
-  const formats::RecordHeader header = make_header(c, r.ini, e.p, e.box);
-  if (c.sample_every > 0 || c.snapshot_every > 0) w = std::make_unique<formats::RecordWriter>(c.output, header);
+  const formats::RecordHeader header = make_header(c, r.ini, e.p, e.box, r.run_id);
+  if (recording(c)) w = std::make_unique<formats::RecordWriter>(c.output, header);
   r.rec = std::make_unique<Recorder>(c, std::move(w));
   r.rec->set_header(header);
   ContactSink sink;
@@ -311,6 +390,7 @@ RunSummary run_simulation(const Cli& cli, const RunHooks& hooks) {
   io.monitor_every = c.monitor_every;
   io.progress_seconds = c.progress_seconds;
   io.rng = &r.rng;
+  io.run_id = r.run_id;
   io.stop_after_segment = hooks.stop_after_segment;
   io.stop_at_step = hooks.stop_at_step;
   const std::int64_t step0 = r.engine->step_count;

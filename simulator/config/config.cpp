@@ -136,6 +136,8 @@ Cli parse_command_line(int argc, const char* const* argv) {
     rethrow_po(e);
   }
   explicit_v_c_wins(vm, cli.config);
+  cli.config_file = config_file;
+  for (int a = 0; a < argc && cli.command.size() < 400; ++a) cli.command += (a ? " " : "") + std::string(argv[a]);
   bool output_file_given = false;  // on the command line (an INI's file = ... is overridden by --output)
   for (int a = 1; a < argc; ++a) output_file_given |= std::string(argv[a]).rfind("--output.file", 0) == 0;
   if (vm.count("output") && output_file_given)

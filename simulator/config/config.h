@@ -92,6 +92,8 @@ struct Cli {
   Config config;
   std::string resolved_ini;   // every option with its value, for the record and checkpoint
   std::string resume;         // checkpoint to resume from, "" for a new run
+  std::string config_file;    // the --config file, "" if none
+  std::string command;        // the command line, for the lock files' holder text
   bool help = false;
   bool dry_run = false;       // --dry-run: validate, print resolved and derived values, exit
   std::string help_text;

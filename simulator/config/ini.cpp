@@ -88,8 +88,14 @@ std::string read_config_file(const std::string& path) {
     throw std::invalid_argument("--config: '" + path + "' is a directory, not an INI file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("--config: cannot open '" + path + "': " + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // read with a limit: a scene is a few kB, and /dev/zero or a runaway pipe never ends
+  constexpr std::size_t kMaxBytes = std::size_t{1} << 20;
+  std::string text(kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw std::invalid_argument("--config: cannot read '" + path + "': " + std::strerror(errno));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxBytes)
+    throw std::invalid_argument("--config: '" + path + "' is larger than 1 MiB, the most an INI scene may be");
   return text;
 }
 

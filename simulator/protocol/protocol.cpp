@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 
 #include "formats/checkpoint.h"
 #include "simulator/integrate/step_control.h"
@@ -86,12 +89,46 @@ double auto_dt_cap(const Config& c, const Engine& e) {
   return c.dt_max > 0 ? c.dt_max : bound;
 }
 
-void save_checkpoint(const Engine& e, const RunState& rs, const RunIo& io, const std::string& path) {
+// Fault injection for the kill tests (tests/simulator/kill_campaign.sh): SHEARSIM_FAULT =
+// "<stage>:<n>" sends this process SIGKILL at the n-th checkpoint (from 1) at one of the
+// writer's stages: after the record's flush, after the held file, after the checkpoint's
+// rename. Unset (every real run), it does nothing.
+void fault_point(const char* stage) {
+  static const std::string spec = [] {
+    const char* v = std::getenv("SHEARSIM_FAULT");
+    return v ? std::string(v) : std::string();
+  }();
+  if (spec.empty()) return;
+  static std::map<std::string, long> seen;
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos || spec.compare(0, colon, stage) != 0) return;
+  if (++seen[stage] == std::atol(spec.c_str() + colon + 1)) std::raise(SIGKILL);
+}
+
+// One checkpoint and its held snapshots, in an order that a kill at any point leaves either
+// the old pair or the new one on disk: the record flushed (the checkpoint stores its row
+// counts), the held snapshots into the slot the checkpoint on disk does not name, the
+// checkpoint (written beside and renamed over), then the other slot removed. A failure
+// checkpoint (main = false) has its own files and leaves the run's bookkeeping alone.
+void save_checkpoint(const Engine& e, const RunState& rs, Recorder& rec, const RunIo& io, const std::string& path,
+                     bool main = true) {
+  rec.flush();
+  fault_point("record_flush");
+  const int slot = rec.save_held(path, e.step_count, main ? rec.next_held_slot() : 0);
+  fault_point("held_file");
   formats::CheckpointData ck = to_checkpoint(e, io.config_text, io.rng ? io.rng->state() : std::string(), rs.segment,
                                              rs.segment_step, rs.strain, rs.audit);
   ck.interval_steps_left = rs.interval_left;
   ck.intervals_done = rs.intervals_done;
+  ck.run_id = io.run_id;
+  const formats::RecordCounts n = rec.record_counts();
+  ck.record_samples = n.samples;
+  ck.record_frames = n.frames;
+  ck.record_contacts = n.contacts;
+  ck.held_slot = slot;
   formats::write_checkpoint(path, ck);
+  fault_point("checkpoint_rename");
+  if (main) rec.held_saved(path, slot);
 }
 
 std::unique_ptr<Engine> with_contact_law(const Engine& e, const ContactParams& cp) {
@@ -225,8 +262,7 @@ void segment_step(SegmentRun& run, Engine& e, RunState& rs, Recorder& rec, const
   if (io.checkpoint_path.empty()) throw NumericalError(std::string(err.what()) + " (stage " + seg.name + ")");
   if (finite) {
     const std::string failed = io.checkpoint_path + ".failed.h5";
-    rec.save_held(failed, e.step_count);
-    save_checkpoint(e, rs, io, failed);
+    save_checkpoint(e, rs, rec, io, failed, false);
     where = "; the state at the failure is in " + failed;
   }
   throw NumericalError(std::string(err.what()) + " (stage " + seg.name +
@@ -241,9 +277,7 @@ bool run_segment(SegmentRun& run, Engine& e, RunState& rs, Recorder& rec, const 
       segment_step(run, e, rs, rec, io, sink);
       if (io.checkpoint_every > 0 && !io.checkpoint_path.empty() && e.step_count % io.checkpoint_every == 0 &&
           !run.done(e, rs)) {
-        rec.flush();
-        rec.save_held(io.checkpoint_path, e.step_count);
-        save_checkpoint(e, rs, io, io.checkpoint_path);
+        save_checkpoint(e, rs, rec, io, io.checkpoint_path);
         if (e.step_count == io.stop_at_step) return false;
       }
       if (io.progress_seconds > 0 && (e.step_count & 255) == 0 &&
@@ -271,10 +305,7 @@ RunState leave_segment(const SegmentRun& run, const Engine& e, RunState& rs, Rec
   ++next.segment;
   next.segment_step = 0;
   next.interval_left = next.intervals_done = 0;
-  if (!io.checkpoint_path.empty()) {
-    rec.save_held(io.checkpoint_path, e.step_count);
-    save_checkpoint(e, next, io, io.checkpoint_path);
-  }
+  if (!io.checkpoint_path.empty()) save_checkpoint(e, next, rec, io, io.checkpoint_path);
   if (io.progress_seconds > 0)
     std::fprintf(stderr, "[%s] done at step %lld, strain %.4f, z %.6f m\n", seg.name.c_str(),
                  static_cast<long long>(e.step_count), rs.strain, e.walls.top_z);

@@ -77,6 +77,7 @@ struct RunIo {
   std::int64_t monitor_every = 100;  // a tallied step at least this often (stability check)
   double progress_seconds = 10;
   Rng* rng = nullptr;
+  std::string run_id;  // written into every checkpoint; the record carries the same
   // Test hooks: end the run after a segment's checkpoint when this returns true, or right
   // after the periodic checkpoint of this step (as if the job had been killed there).
   std::function<bool(const RunState&)> stop_after_segment;

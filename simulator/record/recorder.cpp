@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -198,23 +199,41 @@ formats::Snapshot Recorder::snapshot(const Engine& e, std::int64_t step, double 
   return s;
 }
 
-void Recorder::save_held(const std::string& checkpoint_path, std::int64_t step) const {
-  if (!m_writer || !m_events.active()) return;
-  const std::string path = held_path(checkpoint_path), tmp = path + ".tmp";
+int Recorder::save_held(const std::string& checkpoint_path, std::int64_t step, int slot) const {
+  if (!m_writer || !m_events.active()) return -1;
+  const std::string path = held_path(checkpoint_path, slot), tmp = path + ".tmp";
   formats::RecordHeader h = m_header;
   h.parameters.push_back({"held", "checkpoint_step", std::to_string(step), "1"});
-  {
+  try {
     formats::RecordWriter w(tmp, h);
     for (const formats::Snapshot& s : m_events.held()) w.append_snapshot(s);
     w.close();
+  } catch (...) {
+    std::remove(tmp.c_str());  // a full disk leaves no half file
+    throw;
   }
   std::filesystem::rename(tmp, path);
+  return slot;
+}
+
+void Recorder::held_saved(const std::string& checkpoint_path, int slot) {
+  std::error_code ec;
+  for (int k = 0; k < 2; ++k)
+    if (k != slot) std::filesystem::remove(held_path(checkpoint_path, k), ec);
+  std::filesystem::remove(held_path_v1(checkpoint_path), ec);
+  m_held_slot = slot;
+}
+
+formats::RecordCounts Recorder::record_counts() const {
+  if (!m_writer) return {-1, -1, -1};
+  return m_writer->flushed_counts();
 }
 
 void Recorder::restore_events(const std::vector<double>& strain, const std::vector<double>& n_C,
-                              std::vector<formats::Snapshot>&& held) {
+                              std::vector<formats::Snapshot>&& held, int held_slot) {
   m_events.replay(strain, n_C);
   m_events.restore_held(std::move(held));
+  m_held_slot = held_slot;
 }
 
 void Recorder::finish() {

@@ -99,14 +99,29 @@ class Recorder {
   // The end of the run: periodic snapshots still held for the event windows are written.
   void finish();
   const EventWindows& event_windows() const { return m_events; }
-  // Event windows across checkpoints: the held snapshots go to <checkpoint>.held.h5 (a record
-  // with the run's header and checkpoint_step in /parameters/held), and a resume replays the
-  // record's shear samples up to the checkpoint and takes them back.
+  // Event windows across checkpoints: the held snapshots go to a file beside the checkpoint
+  // (a record with the run's header and checkpoint_step in /parameters/held), and a resume
+  // replays the record's shear samples up to the checkpoint and takes them back. There are
+  // two such files, slots a and b, used in turn: a checkpoint names its slot, and the next
+  // checkpoint writes the other one, so a kill at any point leaves the checkpoint on disk
+  // with the held file it names (the pair is never mixed).
   void set_header(const formats::RecordHeader& h) { m_header = h; }
-  void save_held(const std::string& checkpoint_path, std::int64_t step) const;
+  // Writes the held snapshots of step into slot `slot` of checkpoint_path; returns the slot,
+  // or -1 when nothing is held (no record, or no event windows).
+  int save_held(const std::string& checkpoint_path, std::int64_t step, int slot) const;
+  // The slot the next checkpoint at checkpoint_path writes, and the bookkeeping once that
+  // checkpoint is on disk naming `slot` (-1: none): the other slot's file is removed.
+  int next_held_slot() const { return m_held_slot == 0 ? 1 : 0; }
+  void held_saved(const std::string& checkpoint_path, int slot);
   void restore_events(const std::vector<double>& strain, const std::vector<double>& n_C,
-                      std::vector<formats::Snapshot>&& held);
-  static std::string held_path(const std::string& checkpoint_path) { return checkpoint_path + ".held.h5"; }
+                      std::vector<formats::Snapshot>&& held, int held_slot);
+  static std::string held_path(const std::string& checkpoint_path, int slot) {
+    return checkpoint_path + (slot == 1 ? ".held-b.h5" : ".held-a.h5");
+  }
+  // The one held file of checkpoints of version 1.
+  static std::string held_path_v1(const std::string& checkpoint_path) { return checkpoint_path + ".held.h5"; }
+  // The record's rows made durable by the last flush (-1 each without a record).
+  formats::RecordCounts record_counts() const;
   // Also hands every sample row to this function (the accuracy study collects them so).
   void set_on_sample(std::function<void(const Engine&, const double*)> f) { m_on_sample = std::move(f); }
 
@@ -125,6 +140,7 @@ class Recorder {
   std::int64_t m_sample_every, m_snapshot_every;
   EventWindows m_events;
   formats::RecordHeader m_header;
+  int m_held_slot = -1;  // the slot named by the checkpoint on disk
   std::function<void(const Engine&, const double*)> m_on_sample;
 };
 

@@ -212,7 +212,10 @@ TEST(EventWindows, TinySceneKilledAndResumedWritesTheSameRecord) {
   run_simulation(cli("cut", {}), ha);
   const std::string ck = scratch("cut.ckpt.h5").string();
   ASSERT_EQ(formats::read_checkpoint(ck).step, cut_a);
-  ASSERT_TRUE(fs::exists(Recorder::held_path(ck)));
+  const formats::CheckpointData at_a = formats::read_checkpoint(ck);
+  ASSERT_GE(at_a.held_slot, 0);
+  ASSERT_TRUE(fs::exists(Recorder::held_path(ck, at_a.held_slot)));
+  EXPECT_FALSE(fs::exists(Recorder::held_path(ck, 1 - at_a.held_slot))) << "the other slot is removed once the checkpoint is on disk";
   RunHooks hb;
   hb.stop_at_step = cut_b;
   run_simulation(testrun::command_line({"shearsim", "--resume", ck}), hb);

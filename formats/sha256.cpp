@@ -1,4 +1,4 @@
-#include "quakes/io/sha256.h"
+#include "formats/sha256.h"
 
 #include <openssl/evp.h>
 
@@ -11,7 +11,7 @@
 
 #include "formats/record.h"
 
-namespace quakes {
+namespace formats {
 namespace {
 
 // One SHA-256 through OpenSSL's EVP digest interface. Its calls fail only when OpenSSL
@@ -77,4 +77,4 @@ std::string sha256_file(const std::string& path, std::int64_t* bytes_read) {
   return d.hex();
 }
 
-}  // namespace quakes
+}  // namespace formats
