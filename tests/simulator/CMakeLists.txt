@@ -54,3 +54,15 @@ target_link_libraries(test_dry_run PRIVATE simcore GTest::gtest_main)
 target_compile_definitions(test_dry_run PRIVATE SHEARSIM_BIN="$<TARGET_FILE:shearsim>")
 add_dependencies(test_dry_run shearsim)
 gtest_discover_tests(test_dry_run DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The kill campaign: 21 kills at the writer's named stages and 20 at random, with event
+# windows, periodic snapshots and the asynchronous writer; every resume bit-identical to an
+# uninterrupted run in the whole record and the final state (about 3 minutes).
+add_test(NAME KillCampaign.EveryKilledRunResumesBitIdentical
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_campaign.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR} 20)
+set_tests_properties(KillCampaign.EveryKilledRunResumesBitIdentical PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS long)
+
+# The comparison helper sees a row more (h5diff -d 0 does not: "Some objects are not comparable").
+add_test(NAME SameRecord.FailsOnARecordWithOneRowMore
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_record_sees_rows.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(SameRecord.FailsOnARecordWithOneRowMore PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

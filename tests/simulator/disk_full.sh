@@ -69,8 +69,9 @@ rc=0
 "$bin/shearsim" --resume "$work/c.h5" >"$work/out" 2>"$work/err" || rc=$?
 if [ "$rc" -ne 0 ]; then
   fail "resume after the disk was freed: exit code $rc: $(tail -2 "$work/err")"
-elif ! h5diff "$work/straight.h5" "$disk/r.h5" /observables >/dev/null 2>&1; then
-  fail "the resumed record's /observables differ from the uninterrupted run's"
+elif ! /usr/bin/python3 "$src/tests/tools/same_record.py" "$work/straight.h5" "$disk/r.h5" --only /observables \
+       --only /particles --only /contacts >"$work/cmp" 2>&1; then
+  fail "the resumed record differs from the uninterrupted run's: $(sed -n 2,4p "$work/cmp")"
 fi
 
 # 3. a catalog on the full disk (the catalog and its CSV are both on it)

@@ -51,12 +51,9 @@ print(f"killed record: swmr read {n} samples; plain read refused; cleared copy r
 PY
 fi
 "$bin/shearsim" --resume "$work/killed.ckpt.h5" --output.progress_seconds=0
-for d in /particles/position /particles/velocity /particles/spin /history/xi /accumulators; do
-  h5diff -d 0 "$work/straight.ckpt.h5" "$work/killed.ckpt.h5" "$d" "$d" > /dev/null ||
-    { echo "final state differs in $d"; exit 1; }
-done
-for o in n_C rho_EE shear_stress strain energy_residual; do
-  h5diff -d 0 "$work/straight.h5" "$work/killed.h5" /observables/$o/value /observables/$o/value > /dev/null ||
-    { echo "time series $o differs"; exit 1; }
-done
+same="$src/tests/tools/same_record.py"
+/usr/bin/python3 "$same" "$work/straight.ckpt.h5" "$work/killed.ckpt.h5" --only /particles --only /history \
+  --only /accumulators || { echo "final state differs"; exit 1; }
+/usr/bin/python3 "$same" "$work/straight.h5" "$work/killed.h5" --skip-attr config_text --skip-param run/run_id \
+  --skip-param output/file --skip-param output/checkpoint || { echo "the records differ"; exit 1; }
 echo "resumed run equals the uninterrupted one"

@@ -11,7 +11,8 @@ trap 'rm -rf "$work"' EXIT
 "$bin/shearsim" --config "$src/simulator/scenes/demo.ini" --output.file="$work/demo.h5" \
   --output.snapshot_every=0 --output.checkpoint="$work/demo.ckpt.h5" --output.progress_seconds=0 > "$work/log" 2>&1 ||
   { cat "$work/log"; exit 1; }
-if ! h5diff "$src/data-samples/demo/demo_series.h5" "$work/demo.h5" /observables > "$work/diff" 2>&1; then
+if ! /usr/bin/python3 "$src/tests/tools/same_record.py" "$src/data-samples/demo/demo_series.h5" "$work/demo.h5" \
+     --only /observables > "$work/diff" 2>&1; then
   head -20 "$work/diff"
   echo "data-samples/demo/demo_series.h5 is not what this build makes: remake the samples with data-samples/make.sh"
   exit 1
