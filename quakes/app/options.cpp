@@ -73,21 +73,36 @@ po::options_description param_options(const char* title, Params& params) {
 }  // namespace
 
 namespace {
-// An output that is one of the input records would replace it: refused before anything runs.
+// A path as it will be opened: absolute, "." and ".." and the symbolic links of its existing
+// part resolved (weakly_canonical alone leaves a relative path that does not exist relative).
+std::string resolved_path(const std::string& p) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(p, ec);
+  if (ec) return p;
+  const fs::path c = fs::weakly_canonical(abs, ec);
+  return (ec ? abs.lexically_normal() : c).string();
+}
+
+// An output that is one of the input records would replace it, and two outputs that are one
+// file would leave one of them half-written: refused before anything runs.
 void refuse_outputs_over_inputs(const Options& o) {
   namespace fs = std::filesystem;
   std::vector<std::pair<std::string, std::string>> outs = {
       {"--output (-o)", o.output}, {"--series", o.series_out}, {"--cdf", o.cdf_out}, {"--csv", o.csv_out}};
   if (o.command == "catalog" && o.csv_out.empty() && !o.output.empty())
     outs.push_back({"--csv (by default --output with .csv)", fs::path(o.output).replace_extension(".csv").string()});
-  for (const auto& [name, out] : outs) {
+  for (std::size_t a = 0; a < outs.size(); ++a) {
+    const auto& [name, out] = outs[a];
     if (out.empty()) continue;
-    for (const std::string& in : o.inputs) {
-      std::error_code ea, eb;
-      if (fs::weakly_canonical(out, ea) == fs::weakly_canonical(in, eb))
+    for (const std::string& in : o.inputs)
+      if (resolved_path(out) == resolved_path(in))
         throw InputError("quakes " + o.command + ": " + name + " '" + out + "' is the input record '" + in +
                          "'; writing there would replace the record: choose another path");
-    }
+    for (std::size_t b = a + 1; b < outs.size(); ++b)
+      if (!outs[b].second.empty() && resolved_path(out) == resolved_path(outs[b].second))
+        throw InputError("quakes " + o.command + ": " + name + " '" + out + "' and " + outs[b].first + " '" +
+                         outs[b].second + "' are the same file: choose two paths");
   }
 }
 }  // namespace

@@ -13,7 +13,7 @@ mkdir -p "$out" && cd "$out"
 one() {  # name args...
   local name=$1; shift
   [ -f "$name.done" ] && return
-  rm -f "$name.h5" "$name.h5.ckpt.h5" "$name.h5.ckpt.h5.held.h5"
+  rm -f "$name.h5" "$name.h5.ckpt.h5" "$name.h5.ckpt.h5.held-a.h5" "$name.h5.ckpt.h5.held-b.h5"
   ./shearsim "$@" --output.file="$name.h5" > "$name.log" 2>&1 && touch "$name.done"
 }
 prepare() {  # checkpoint args...

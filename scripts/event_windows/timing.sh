@@ -23,4 +23,4 @@ import statistics as st
 rows=[l.split() for l in open('timing.txt')]
 n=[float(r[1]) for r in rows]; w=[float(r[3]) for r in rows]
 print('median none %.2f, windows %.2f s per unit strain: windows/none = %.3f' % (st.median(n), st.median(w), st.median(w)/st.median(n)))"
-rm -f tnone.h5 twin.h5 tnone.h5.ckpt.h5 twin.h5.ckpt.h5 twin.h5.ckpt.h5.held.h5
+rm -f tnone.h5 twin.h5 tnone.h5.ckpt.h5 twin.h5.ckpt.h5 twin.h5.ckpt.h5.held-a.h5 twin.h5.ckpt.h5.held-b.h5

@@ -6,14 +6,9 @@ target_link_libraries(test_bad_inputs PRIVATE GTest::gtest_main)
 target_compile_definitions(test_bad_inputs PRIVATE SHEARSIM_BIN="$<TARGET_FILE:shearsim>"
   QUAKES_BIN="$<TARGET_FILE:quakes>" SOURCE_DIR="${CMAKE_SOURCE_DIR}" RECORDS_DIR="${BAD_INPUTS_RECORDS}")
 add_dependencies(test_bad_inputs shearsim quakes)
-# the same two runs as make_records in the test (which makes them itself when run by hand)
-set(TINY "${CMAKE_SOURCE_DIR}/simulator/scenes/tiny.ini")
-add_test(NAME bad_inputs_records COMMAND sh -c
-  "rm -rf '${BAD_INPUTS_RECORDS}' && mkdir -p '${BAD_INPUTS_RECORDS}' && cd '${BAD_INPUTS_RECORDS}' && \
-   '$<TARGET_FILE:shearsim>' --config '${TINY}' --protocol.strain_target=0.5 --output.file=record.h5 \
-     --output.checkpoint=ckpt.h5 --output.snapshot_every=0 --output.progress_seconds=0 && \
-   '$<TARGET_FILE:shearsim>' --config '${TINY}' --protocol.strain_target=0 --output.file=unsheared.h5 \
-     --output.checkpoint=unsheared.ckpt.h5 --output.progress_seconds=0 && touch done")
+# the runs of tests/cli/make_records.sh (which the test also runs itself when run by hand)
+add_test(NAME bad_inputs_records COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_records.sh $<TARGET_FILE:shearsim>
+         ${CMAKE_SOURCE_DIR}/simulator/scenes/tiny.ini ${BAD_INPUTS_RECORDS})
 # long (as the catalogue that reads it): its strain-0.5 run outlasts the timeout under ASan + UBSan
 set_tests_properties(bad_inputs_records PROPERTIES FIXTURES_SETUP bad_inputs TIMEOUT 300 LABELS long)
 gtest_discover_tests(test_bad_inputs DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED bad_inputs LABELS long)

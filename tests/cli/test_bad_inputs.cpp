@@ -144,6 +144,23 @@ const std::vector<Case> kCases = {
     {"output_twice", "shearsim", {"--config", "tiny.ini", "--output", "a.h5", "--output.file=b.h5"}, 2, "--output"},
     {"record_over_start_file", "shearsim",
      {"--config", "tiny.ini", "--start.file=outside.data", "--output.file=outside.data"}, 2, "output.file"},
+    // reproducers of issue 27: outputs named twice or over inputs, however spelled
+    {"record_and_checkpoint_spelled_two_ways", "shearsim",
+     {"--config", "tiny.ini", "--output.file=o1.h5", "--output.checkpoint=./o1.h5"}, 2, "are the same file"},
+    {"record_is_the_held_file", "shearsim",
+     {"--config", "tiny.ini", "--output.file=c3.held-a.h5", "--output.checkpoint=c3"}, 2, "held snapshots"},
+    {"record_is_the_old_held_file", "shearsim",
+     {"--config", "tiny.ini", "--output.file=c3.held.h5", "--output.checkpoint=c3"}, 2, "held snapshots"},
+    {"record_over_its_config", "shearsim", {"--config", "tiny.ini", "--output.file=tiny.ini"}, 2, "the input --config"},
+    {"record_is_the_checkpoint_temporary", "shearsim",
+     {"--config", "tiny.ini", "--output.file=c8.tmp", "--output.checkpoint=c8"}, 2, "temporary"},
+    {"record_is_the_checkpoints_lock", "shearsim",
+     {"--config", "tiny.ini", "--output.file=c9.lock", "--output.checkpoint=c9"}, 2, "lock file"},
+    {"config_endless", "shearsim", {"--config", "/dev/zero", "--dry-run"}, 2, "larger than 1 MiB"},
+    {"dry_run_dt_past_the_limit", "shearsim", {"--config", "tiny.ini", "--dry-run", "--integration.dt=1e-3"}, 2,
+     "stability limit"},
+    {"resume_with_another_runs_record", "shearsim", {"--resume", "other.ckpt.h5"}, 3, "belongs to another run"},
+    {"resume_damaged_checkpoint", "shearsim", {"--resume", "damaged.ckpt.h5"}, 3, "SHA-256"},
     {"dry_run_with_resume", "shearsim", {"--dry-run", "--resume", "ckpt.h5"}, 2, "--dry-run"},
     {"resume_with_config", "shearsim", {"--resume", "ckpt.h5", "--config", "tiny.ini"}, 2, "--resume takes no --config"},
     {"resume_changes_physics", "shearsim", {"--resume", "ckpt.h5", "--contact.mu0=0.2"}, 2, "contact.mu0"},
@@ -175,6 +192,8 @@ const std::vector<Case> kCases = {
     {"quakes_catalog_over_its_record", "quakes", {"catalog", "record.h5", "-o", "record.h5"}, 2, "record.h5"},
     {"quakes_csv_over_its_record", "quakes", {"catalog", "record.h5", "-o", "cat.h5", "--csv", "record.h5"}, 2,
      "record.h5"},
+    {"quakes_csv_is_the_catalog", "quakes", {"catalog", "record.h5", "-o", "c2.h5", "--csv", "./c2.h5"}, 2,
+     "are the same file"},
     {"quakes_no_shear_stage", "quakes", {"summary", "unsheared.h5"}, 4, "no shear-stage samples"},
     {"quakes_series_too_short", "quakes", {"increments", "record.h5", "--increments.dt_q=10"}, 4, "record.h5"},
     {"quakes_export_without_snapshots", "quakes", {"export", "record.h5", "--event", "0", "-o", "ovito"}, 4, "snapshot"},
@@ -182,20 +201,14 @@ const std::vector<Case> kCases = {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-// The runs behind the record, checkpoint and unsheared inputs (tests/cli/CMakeLists.txt runs the
-// same two as the fixture bad_inputs_records).
+// The records and checkpoints the cases read: tests/cli/make_records.sh (the CTest fixture
+// bad_inputs_records runs the same script).
 void make_records(const fs::path& dir) {
-  fs::create_directories(dir);
+  const std::string script = std::string(SOURCE_DIR) + "/tests/cli/make_records.sh";
   const std::string tiny = std::string(SOURCE_DIR) + "/simulator/scenes/tiny.ini";
-  const Outcome r = run_in(dir, {SHEARSIM_BIN, "--config", tiny, "--protocol.strain_target=0.5", "--output.file=record.h5",
-                                 "--output.checkpoint=ckpt.h5", "--output.snapshot_every=0", "--output.progress_seconds=0"},
-                           dir);
+  fs::create_directories(dir.parent_path());
+  const Outcome r = run_in(dir.parent_path(), {"/bin/sh", script, SHEARSIM_BIN, tiny, dir.string()}, dir.parent_path());
   ASSERT_EQ(r.code, 0) << r.err;
-  const Outcome u = run_in(dir, {SHEARSIM_BIN, "--config", tiny, "--protocol.strain_target=0", "--output.file=unsheared.h5",
-                                 "--output.checkpoint=unsheared.ckpt.h5", "--output.progress_seconds=0"},
-                           dir);
-  ASSERT_EQ(u.code, 0) << u.err;
-  spit(dir / "done", "");
 }
 
 class BadInputs : public ::testing::TestWithParam<Case> {
@@ -231,7 +244,7 @@ class BadInputs : public ::testing::TestWithParam<Case> {
     // linked into this process's folder.
     const fs::path made = RECORDS_DIR;
     if (!fs::exists(made / "done")) make_records(made);
-    for (const char* f : {"record.h5", "ckpt.h5", "unsheared.h5"}) {
+    for (const char* f : {"record.h5", "ckpt.h5", "unsheared.h5", "other.h5", "other.ckpt.h5", "damaged.ckpt.h5"}) {
       std::error_code ec;
       fs::create_hard_link(made / f, in / f, ec);
       if (ec) fs::copy_file(made / f, in / f);

@@ -148,3 +148,91 @@ TEST(Checkpoint, SizesValidated) {
   }
   expect_format_error([&] { read_checkpoint(path); }, {"state.ck.h5", "/history/xi", "shape (1, 3)", "expected (2, 3)"});
 }
+
+namespace {
+
+// Flips one bit at a file offset.
+void flip_bit(const std::string& path, haddr_t offset, int bit) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(offset));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ (1 << bit));
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&c, 1);
+}
+
+}  // namespace
+
+// A flipped bit in any array, anywhere in it, and any root scalar changed behind the writer's
+// back (as an edit of config_text would): refused naming the dataset or the root attributes,
+// never read as an altered state.
+TEST(Checkpoint, EveryArrayAndScalarIsChecksummed) {
+  TempDir dir;
+  const std::string good = dir.file("good.ck.h5");
+  CheckpointData c = make_checkpoint();
+  c.run_id = "20261224T000000Z-0123456789abcdef";
+  c.record_samples = 10, c.record_frames = 2, c.record_contacts = 7, c.held_slot = 1;
+  write_checkpoint(good, c);
+  const CheckpointData back = read_checkpoint(good);
+  EXPECT_EQ(back.run_id, c.run_id);
+  EXPECT_EQ(back.record_samples, 10);
+  EXPECT_EQ(back.record_frames, 2);
+  EXPECT_EQ(back.record_contacts, 7);
+  EXPECT_EQ(back.held_slot, 1);
+  for (const auto& s : kCheckpointDatasets) {
+    haddr_t offset = HADDR_UNDEF;
+    hsize_t bytes = 0;
+    {
+      hid_t f = H5Fopen(good.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      hid_t d = H5Dopen2(f, s.path, H5P_DEFAULT);
+      offset = H5Dget_offset(d);
+      bytes = H5Dget_storage_size(d);
+      H5Dclose(d);
+      H5Fclose(f);
+    }
+    if (bytes == 0) continue;  // an empty array has no bytes to flip
+    ASSERT_NE(offset, HADDR_UNDEF) << s.path;
+    for (hsize_t at : {hsize_t{0}, bytes / 2, bytes - 1}) {
+      const std::string bad = dir.file("bad.ck.h5");
+      fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
+      flip_bit(bad, offset + at, static_cast<int>(at % 8));
+      expect_format_error([&] { read_checkpoint(bad); }, {s.path, "SHA-256"});
+    }
+  }
+  // a root scalar rewritten without its checksum
+  for (const char* name : {"step", "config_text", "run_id", "record_samples", "held_slot"}) {
+    const std::string bad = dir.file("edited.ck.h5");
+    fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
+    CheckpointData e = c;
+    e.step += std::string(name) == "step";
+    e.config_text += std::string(name) == "config_text" ? "[contact]\nmu0 = 9\n" : "";
+    e.run_id += std::string(name) == "run_id" ? "x" : "";
+    e.record_samples += std::string(name) == "record_samples";
+    e.held_slot = std::string(name) == "held_slot" ? 0 : e.held_slot;
+    write_checkpoint(dir.file("donor.ck.h5"), e);  // the edited value, written properly
+    {
+      hid_t src = H5Fopen(dir.file("donor.ck.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      hid_t dst = H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      hid_t a = H5Aopen(src, name, H5P_DEFAULT);
+      hid_t type = H5Aget_type(a), space = H5Aget_space(a);
+      std::vector<char> buf(H5Aget_storage_size(a) + 64);
+      if (H5Tis_variable_str(type) > 0) {
+        char* text = nullptr;
+        H5Aread(a, type, &text);
+        H5Adelete(dst, name);
+        hid_t b = H5Acreate2(dst, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(b, type, &text);
+        H5Aclose(b);
+        H5free_memory(text);
+      } else {
+        H5Aread(a, type, buf.data());
+        hid_t b = H5Aopen(dst, name, H5P_DEFAULT);
+        H5Awrite(b, type, buf.data());
+        H5Aclose(b);
+      }
+      H5Tclose(type), H5Sclose(space), H5Aclose(a), H5Fclose(dst), H5Fclose(src);
+    }
+    expect_format_error([&] { read_checkpoint(bad); }, {"scalars_sha256"});
+  }
+}

@@ -66,3 +66,9 @@ set_tests_properties(KillCampaign.EveryKilledRunResumesBitIdentical PROPERTIES T
 add_test(NAME SameRecord.FailsOnARecordWithOneRowMore
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_record_sees_rows.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(SameRecord.FailsOnARecordWithOneRowMore PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# One writer per record: a second run and a resume of a live run refused naming the holder;
+# a stale lock after a kill taken by the resume.
+add_test(NAME OneWriter.SecondRunAndLiveResumeRefusedStaleLockTaken
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/one_writer.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(OneWriter.SecondRunAndLiveResumeRefusedStaleLockTaken PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
