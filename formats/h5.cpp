@@ -182,6 +182,14 @@ File File::open_read(const std::string& path) {
   const bool swmr = superblock_says_swmr(path);
   Handle fapl = access_plist();
   hid_t f = H5Fopen(path.c_str(), swmr ? (H5F_ACC_RDONLY | H5F_ACC_SWMR_READ) : H5F_ACC_RDONLY, fapl.id());
+  // A writer holds the file's lock from its creation until it starts SWMR writing (a few
+  // milliseconds): a reader that comes then waits and tries again, for up to 2 s.
+  for (int attempt = 0; f < 0 && attempt < 40 && hdf5_detail().find("lock") != std::string::npos; ++attempt) {
+    ::usleep(50000);
+    const bool now_swmr = superblock_says_swmr(path);
+    f = H5Fopen(path.c_str(), now_swmr ? (H5F_ACC_RDONLY | H5F_ACC_SWMR_READ) : H5F_ACC_RDONLY, fapl.id());
+    if (f >= 0) return File(Handle(f, H5Fclose), path, now_swmr);
+  }
   if (f < 0) h5::fail(path, "", "cannot open as an HDF5 file (not HDF5, truncated or damaged)");
   return File(Handle(f, H5Fclose), path, swmr);
 }

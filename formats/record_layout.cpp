@@ -207,6 +207,22 @@ void check_rows(const h5::Dataset& d, Shape shape, hsize_t n, const Counts& c) {
            " says " + std::to_string(need) + " were flushed");
 }
 
+namespace {
+
+// /flushed_counts, opened into d and validated: the rows every reader may trust.
+Counts read_flushed_counts(h5::File& f, h5::Dataset& d) {
+  d = f.open_dataset(kRecordDatasets[kDsFlushedCounts].path);
+  d.check_type(kRecordDatasets[kDsFlushedCounts].type);
+  const std::vector<hsize_t> dims = d.dims();
+  if (dims != std::vector<hsize_t>{3}) d.fail("shape " + h5::dims_text(dims) + ", expected (3)");
+  const auto c = d.read_all<std::int64_t>();
+  if (c[0] < 0 || c[1] < 0 || c[2] < 0)
+    d.fail("negative counts {" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + "}");
+  return {static_cast<hsize_t>(c[0]), static_cast<hsize_t>(c[1]), static_cast<hsize_t>(c[2])};
+}
+
+}  // namespace
+
 OpenRecord open_record(const std::string& path) {
   OpenRecord r;
   r.file = h5::File::open_read(path);
@@ -221,7 +237,12 @@ OpenRecord open_record(const std::string& path) {
   read_parameters(f, h);
   h.n_mobile = f.open_group(kGroupParticles).int_attr(kAttrNMobile);
 
+  // The counts first: a live writer (SWMR) extends the datasets before it writes the counts,
+  // so datasets opened after reading them are at least that long (opened before, their
+  // cached extents could be older than the counts).
+  r.counts = read_flushed_counts(f, r.ds[kDsFlushedCounts]);
   for (std::size_t k = 0; k < kRecordDatasetCount; ++k) {
+    if (k == kDsFlushedCounts) continue;
     if (k >= kDsFirstOptional && !f.exists(kRecordDatasets[k].path)) continue;  // an older record
     r.ds[k] = f.open_dataset(kRecordDatasets[k].path);
     r.ds[k].check_type(kRecordDatasets[k].type);
@@ -233,14 +254,6 @@ OpenRecord open_record(const std::string& path) {
     f.fail(std::string(kGroupParticles) + " attribute " + kAttrNMobile + ": expected a value in [0, " +
            std::to_string(n) + "], found " + std::to_string(h.n_mobile));
 
-  const std::vector<hsize_t> counts_dims = r.ds[kDsFlushedCounts].dims();
-  if (counts_dims != std::vector<hsize_t>{3})
-    r.ds[kDsFlushedCounts].fail("shape " + h5::dims_text(counts_dims) + ", expected (3)");
-  const auto counts = r.ds[kDsFlushedCounts].read_all<std::int64_t>();
-  if (counts[0] < 0 || counts[1] < 0 || counts[2] < 0)
-    r.ds[kDsFlushedCounts].fail("negative counts {" + std::to_string(counts[0]) + ", " + std::to_string(counts[1]) +
-                                ", " + std::to_string(counts[2]) + "}");
-  r.counts = {static_cast<hsize_t>(counts[0]), static_cast<hsize_t>(counts[1]), static_cast<hsize_t>(counts[2])};
 
   for (std::size_t k = 0; k < kRecordDatasetCount; ++k)
     if (r.ds[k].valid()) check_rows(r.ds[k], kRecordDatasets[k].shape, n, r.counts);

@@ -52,7 +52,11 @@ Json quasi_static_json(const QuasiStatic& q) {
 
 Json summary_json(const Analysis& a, const Options& o, const RegimeResult& g, const std::vector<ParamEntry>& ps) {
   Json j = json_input(a);
-  j["point"] = point_json(run_point(a, o));
+  try {
+    j["point"] = point_json(run_point(a, o));  // what `quakes diagram --summaries` reads
+  } catch (const DataError&) {
+    j["point"] = nullptr;  // a record without the run parameters (phi, model, seed, ...) has no diagram point
+  }
   j["n_events"] = a.det.events.size();
   j["n_type1"] = a.det.n_type1;
   j["n_type2"] = a.det.n_type2;

@@ -72,3 +72,8 @@ set_tests_properties(SameRecord.FailsOnARecordWithOneRowMore PROPERTIES TIMEOUT 
 add_test(NAME OneWriter.SecondRunAndLiveResumeRefusedStaleLockTaken
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/one_writer.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(OneWriter.SecondRunAndLiveResumeRefusedStaleLockTaken PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# quakes reading a record that shearsim is writing: no read fails on the file.
+add_test(NAME LiveRead.QuakesReadsARecordBeingWritten
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_read.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(LiveRead.QuakesReadsARecordBeingWritten PROPERTIES TIMEOUT 300)

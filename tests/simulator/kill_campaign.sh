@@ -73,13 +73,20 @@ run_case() {  # $1: label; the rest: how the first attempt runs
 at_stage() {  # $1 stage, $2 n, $3 dir
   SHEARSIM_FAULT="$1:$2" "$bin/shearsim" "${opts[@]}" --output.file="$3/r.h5" > "$3/log" 2>&1
 }
-at_random() {  # $1 seconds, $2 dir
-  "$bin/shearsim" "${opts[@]}" --output.file="$2/r.h5" > "$2/log" 2>&1 &
-  local pid=$!
-  sleep "$1"
-  kill -9 "$pid" 2>/dev/null || true
-  local rc=0
-  wait "$pid" || rc=$?
+at_random() {  # $1 seconds, $2 dir; a run that ends before its kill (a faster machine than the
+  # straight run's) is run again with half the time, up to four times
+  local t="$1" rc=0
+  for _ in 1 2 3 4; do
+    rm -f "$2"/r.h5*
+    "$bin/shearsim" "${opts[@]}" --output.file="$2/r.h5" > "$2/log" 2>&1 &
+    local pid=$!
+    sleep "$t"
+    kill -9 "$pid" 2>/dev/null || true
+    rc=0
+    wait "$pid" || rc=$?
+    [ "$rc" -eq 0 ] || return "$rc"
+    t=$(awk -v t="$t" 'BEGIN { printf "%.2f", t / 2 }')
+  done
   return "$rc"
 }
 

@@ -47,8 +47,9 @@ inline void expect_same_rows(const formats::ContactRows& a, const formats::Conta
 }
 
 // Two records of the same run written with other output settings: the same header (but for
-// the parameters and config_text lines of the keys in `differ`, "section.key"), the same
-// sample rows and the same snapshots, bit for bit.
+// the parameters and config_text lines of the keys in `differ`, "section.key", and the run
+// identity run.run_id, which is every run's own), the same sample rows and the same
+// snapshots, bit for bit.
 inline void expect_same_record(const std::string& path_a, const std::string& path_b,
                                const std::vector<std::string>& differ) {
   expect_same_series(path_a, path_b);
@@ -63,7 +64,8 @@ inline void expect_same_record(const std::string& path_a, const std::string& pat
   auto kept = [&](const formats::RecordHeader& h) {
     std::vector<std::string> out;
     for (const auto& p : h.parameters)
-      if (std::find(differ.begin(), differ.end(), p.section + "." + p.key) == differ.end())
+      if (std::find(differ.begin(), differ.end(), p.section + "." + p.key) == differ.end() &&
+          p.section + "." + p.key != "run.run_id")
         out.push_back(p.section + "." + p.key + " = " + p.value + " [" + p.unit + "]");
     std::istringstream in(h.config_text);
     std::string section;
