@@ -9,7 +9,7 @@ src="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-"$bin/shearsim" --config "$src/simulator/scenes/tiny.ini" --protocol.strain_target=1.0 --output.file=live.h5 \
+"$bin/shearsim" --config "$src/simulator/scenes/tiny.ini" --protocol.strain_target=1.0 --output.file=live.h5 --output.checkpoint_every=4000 \
   --output.snapshot_every=2000 --output.progress_seconds=0 2>run.err &
 pid=$!
 reads=0 ok=0 short=0
