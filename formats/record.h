@@ -168,6 +168,13 @@ class RecordWriter {
   std::unique_ptr<Impl> m_impl;
 };
 
+// A record whose writer hit a file size limit (ulimit -f) or a full disk while extending it
+// is shorter than the end its superblock records, and HDF5 refuses to open it, although the
+// rows flushed before lie inside it. This extends such a file with zeros to its recorded end
+// (saying so on stderr) and returns true; false for a record that opens. Throws FormatError
+// for a file that is damaged otherwise. A resume calls it before it reads the record.
+bool extend_cut_record(const std::string& path);
+
 struct Series {
   std::vector<std::int64_t> step;
   std::vector<double> time;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <cstdlib>
 #include <map>
 #include <utility>
 
@@ -146,6 +148,28 @@ void check_kept(const std::string& path, const OpenRecord& src, const std::vecto
 }
 
 }  // namespace
+
+bool extend_cut_record(const std::string& path) {
+  try {
+    h5::File::open_read(path);
+    return false;
+  } catch (const FormatError& e) {
+    const std::string m = e.what();
+    const auto at = m.find("stored_eof = ");
+    const auto eof_at = m.find("truncated file: eof = ");
+    if (at == std::string::npos || eof_at == std::string::npos) throw;
+    const unsigned long long stored = std::strtoull(m.c_str() + at + 13, nullptr, 10);
+    const unsigned long long actual = std::strtoull(m.c_str() + eof_at + 22, nullptr, 10);
+    if (stored <= actual || stored > actual + (std::uint64_t{1} << 30)) throw;
+    std::error_code ec;
+    std::filesystem::resize_file(path, stored, ec);
+    if (ec) throw;
+    std::fprintf(stderr, "shearsim: %s was cut at %llu bytes while being extended (a full disk or a size limit): "
+                 "extended to its recorded end, %llu bytes, to keep the rows flushed before\n",
+                 path.c_str(), actual, stored);
+    return true;
+  }
+}
 
 std::unique_ptr<RecordWriter> RecordWriter::resume(const std::string& path, std::int64_t last_step,
                                                    const RecordCounts* want) {

@@ -308,6 +308,7 @@ void resume_start(const Cli& cli, RunStart& r) {
   r.rs.interval_left = ck.interval_steps_left;
   r.rs.intervals_done = ck.intervals_done;
   r.rs.audit.unpack(ck.accumulators);
+  if (rec_on) formats::extend_cut_record(c.output);
   if (rec_on) check_record_identity(c.output, cli.resume, ck);
   EventState events;
   if (rec_on && c.event_snapshot_every > 0) events = event_state(c.output, cli.resume, ck);

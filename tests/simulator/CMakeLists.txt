@@ -77,3 +77,9 @@ set_tests_properties(OneWriter.SecondRunAndLiveResumeRefusedStaleLockTaken PROPE
 add_test(NAME LiveRead.QuakesReadsARecordBeingWritten
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_read.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(LiveRead.QuakesReadsARecordBeingWritten PROPERTIES TIMEOUT 300)
+
+# ulimit -f under a record: exit 3 with one line, not SIGXFSZ; the resume gives the
+# uninterrupted run's record.
+add_test(NAME FileSizeLimit.StopsWithAFileErrorAndResumes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_size_limit.sh $<TARGET_FILE_DIR:shearsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(FileSizeLimit.StopsWithAFileErrorAndResumes PROPERTIES TIMEOUT 300)
