@@ -14,6 +14,7 @@ const char* regime_name(Regime r) {
     case Regime::kTypeII: return "type_II_quaking";
     case Regime::kFullyUnjammed: return "fully_unjammed";
     case Regime::kFreeSlipping: return "free_slipping";
+    case Regime::kUndetermined: return "undetermined";
   }
   return "?";
 }
@@ -30,6 +31,10 @@ void RegimeParams::validate() const {
     throw InputError("regime.mu_split must be > 0 (got " + exact_text(mu_split) + ")");
   if (!(std::isfinite(release_type_sigma) && release_type_sigma >= 0))
     throw InputError("regime.release_type_sigma must be >= 0 (got " + exact_text(release_type_sigma) + ")");
+  if (!(packed_cdf > 0 && packed_cdf < 0.5))
+    throw InputError("regime.packed_cdf must be in (0, 0.5) (got " + exact_text(packed_cdf) + ")");
+  if (!(unjammed_max_nC > 0))
+    throw InputError("regime.unjammed_max_nC must be > 0 (got " + exact_text(unjammed_max_nC) + ")");
 }
 
 RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p) {
@@ -49,7 +54,15 @@ RegimeResult classify_regime(const RegimeInput& in, const RegimeParams& p) {
                          std::to_string(in.n_release1) + " + " + std::to_string(in.n_release2) +
                          " typed releases without one; min_events " + std::to_string(p.min_events) + "), " +
                          exact_text(rate) + " per unit strain (min_rate " + exact_text(p.min_rate) + ")";
-  if (r.cdf_contains_half) {
+  if (r.cdf_contains_half && in.cdf_ci_low <= p.packed_cdf) {
+    r.regime = Regime::kUndetermined;
+    r.reason = cdf + " contains 0.5 and packed_cdf " + exact_text(p.packed_cdf) +
+               ": too few increments to tell an unbiased run from a packed one (shear further)";
+  } else if (r.cdf_contains_half && in.mean_nC > p.unjammed_max_nC) {
+    r.regime = Regime::kUndetermined;
+    r.reason = cdf + " contains 0.5, but mean n_C " + exact_text(in.mean_nC) + " > unjammed_max_nC " +
+               exact_text(p.unjammed_max_nC) + ": a packing above the isostatic contact number is not unjammed";
+  } else if (r.cdf_contains_half) {
     r.regime = Regime::kFullyUnjammed;
     r.reason = cdf + " contains 0.5";
   } else if (r.quaking) {

@@ -62,6 +62,7 @@ RegimeResult regime_of(const Analysis& a, const Options& o) {
   in.n_release2 = a.rel.n_type2_without_event;
   in.mean_mu = a.mean_mu;
   in.strain_span = a.run.strain.back() - a.run.strain.front();
+  in.mean_nC = a.inc.mean_nC;
   return classify_regime(in, o.reg);
 }
 

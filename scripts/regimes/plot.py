@@ -17,7 +17,7 @@ root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "data-samples", "regimes")
 rows = list(csv.DictReader(open(os.path.join(d, "table.csv"))))
 MARK = {"full_friction": "s", "type_I_quaking": "^", "mixed": "D", "type_II_quaking": "v",
-        "fully_unjammed": "o", "free_slipping": "x"}
+        "fully_unjammed": "o", "free_slipping": "x", "undetermined": "$?$"}
 COLOUR = {0.671: "tab:blue", 0.622: "tab:red"}
 fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
 for phi in (0.671, 0.622):

@@ -90,7 +90,10 @@ TEST(Cli, SummaryJsonAndRegimeLabels) {
   const synth::Series type1 = synth::sawtooth(3, cli_sawtooth(0.0));
   synth::write_record(dir.file("type1.h5"), type1);
   synth::write_record(dir.file("type2.h5"), synth::sawtooth(4, cli_sawtooth(1.0)));
-  synth::write_record(dir.file("noise.h5"), synth::pure_noise(5, {6000, 0.01, 0, 0}));
+  // unbiased noise at n_C about 4, below the isostatic 6 (above it the label is undetermined)
+  synth::Series noise = synth::pure_noise(5, {6000, 0.01, 0, 0});
+  for (double& v : noise.n_C) v -= 2.0;
+  synth::write_record(dir.file("noise.h5"), noise);
   // the mean n_C of the written shear series, summed here in the plain order
   double sum_nC = 0;
   for (double v : type1.n_C) sum_nC += v;

@@ -117,3 +117,36 @@ TEST(Regime, TypedReleasesWithoutAnNcJumpCountAsQuakes) {
   bad.release_type_sigma = -1;
   EXPECT_THROW(classify_regime(in, bad), InputError);
 }
+
+// A label that rests on too little data says so: an interval of the CDF at 0 that holds 0.5
+// and a packed state's 0.4 (the tiny-grid case [0.36, 0.59]), or an unbiased CDF in a
+// packing above the frictionless isostatic n_C = 6 (CH mu0 = 0.001 at strain 0.5: n_C 7.2).
+TEST(Regime, UndeterminedWhenTheDataCannotTell) {
+  const RegimeParams p;
+  RegimeInput in = packed();
+  in.mean_nC = 5.0;
+  in.cdf_ci_low = 0.36;
+  in.cdf_ci_high = 0.59;
+  RegimeResult r = classify_regime(in, p);
+  EXPECT_EQ(r.regime, Regime::kUndetermined);
+  EXPECT_NE(r.reason.find("packed_cdf 0.4"), std::string::npos) << r.reason;
+  in.cdf_ci_low = 0.41;  // above packed_cdf: the interval tells
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kFullyUnjammed);
+  in.cdf_ci_low = 0.40;  // packed_cdf itself is inside: cannot tell
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kUndetermined);
+  in.cdf_ci_low = 0.45;
+  in.mean_nC = 7.2;
+  r = classify_regime(in, p);
+  EXPECT_EQ(r.regime, Regime::kUndetermined);
+  EXPECT_NE(r.reason.find("mean n_C 7.2 > unjammed_max_nC 6"), std::string::npos) << r.reason;
+  in.mean_nC = 6.0;  // at the isostatic value: allowed
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kFullyUnjammed);
+  EXPECT_STREQ(regime_name(Regime::kUndetermined), "undetermined");
+  // a CDF interval that excludes 0.5 is unaffected by either rule
+  in = packed();
+  in.mean_nC = 7.2;
+  EXPECT_EQ(classify_regime(in, p).regime, Regime::kFullFriction);
+  RegimeParams bad;
+  bad.packed_cdf = 0.5;
+  EXPECT_THROW(classify_regime(packed(), bad), InputError);
+}

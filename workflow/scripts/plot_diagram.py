@@ -24,6 +24,7 @@ MARKERS = {  # quakes' regime names (quakes/analysis/regime.cpp)
     "type_II_quaking": ("v", "Type-II quaking"),
     "fully_unjammed": ("o", "fully unjammed"),
     "free_slipping": ("P", "free slipping"),
+    "undetermined": ("$?$", "undetermined (too little data)"),
 }
 
 
@@ -65,7 +66,7 @@ def main():
             line = ax.errorbar(xs, ys, yerr=es, lw=1, capsize=2, label=f"phi = {float(phi):.3f}, U = {float(u):g} m/s")
             for x, y, r in zip(xs, ys, sub):
                 mk, name = MARKERS.get(r["regime"], ("x", r["regime"]))
-                ax.plot([x], [y], mk, color=line[0].get_color(), ms=6,
+                ax.plot([x], [y], marker=mk, ls="none", color=line[0].get_color(), ms=6,
                         label=name if (ax is axes[0] and name not in seen) else None)
                 if ax is axes[0]:
                     seen.add(name)
