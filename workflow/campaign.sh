@@ -19,8 +19,13 @@ if [ "${1:-}" = status ]; then
 fi
 seeds=$("${sm[@]}" --list "$@" 2>/dev/null | grep -E '^seed[0-9]+$' | sort -V || true)
 [ -n "$seeds" ] || { echo "campaign.sh: $config names no products (the key 'products'), nothing to run" >&2; exit 2; }
+# A round that fails (one run's error) does not stop the next: --keep-going runs the rest,
+# and the failed point is tried again by the next call of this script.
+failed=0
 for target in $seeds; do
   echo "[campaign] $(date -u +%FT%TZ) $target" >&2
-  nice -n 10 "${sm[@]}" --cores "${CORES:-1}" --keep-going "$target" "$@"
+  nice -n 10 "${sm[@]}" --cores "${CORES:-1}" --keep-going --rerun-incomplete "$target" "$@" ||
+    { failed=1; echo "[campaign] $target ended with errors; going on" >&2; }
 done
-nice -n 10 "${sm[@]}" --cores 1 all "$@"
+nice -n 10 "${sm[@]}" --cores 1 --rerun-incomplete all "$@" || failed=1
+exit "$failed"
