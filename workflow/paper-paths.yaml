@@ -32,3 +32,6 @@ resources:                        # minutes and MB per job on a cluster
   shear: {runtime: 240, mem_mb: 1000}
   analyse: {runtime: 10, mem_mb: 2000}
   aggregate: {runtime: 30, mem_mb: 4000}
+# the three scatter plots of drho_EE/mean against dn_C (the paper's Fig. 4): Type-I, the
+# crossover, Type-II along phi = 0.622
+scatter: [phi0.622_sh_sl0.01_u0.001_s1, phi0.622_sh_sl0.05_u0.001_s1, phi0.622_sh_sl1_u0.001_s1]
