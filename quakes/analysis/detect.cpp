@@ -8,6 +8,8 @@
 namespace quakes {
 
 void DetectParams::validate() const {
+  if (!(std::isfinite(dt_q) && dt_q >= 0))
+    throw InputError("detect.dt_q must be >= 0 (got " + exact_text(dt_q) + ")");
   if (!(std::isfinite(threshold) && threshold > 0))
     throw InputError("detect.threshold must be > 0 (got " + exact_text(threshold) + ")");
   if (!(std::isfinite(merge_gap) && merge_gap >= 0))

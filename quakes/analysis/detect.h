@@ -42,6 +42,13 @@
 namespace quakes {
 
 struct DetectParams {
+  // Strain interval of the n_C and rho_EE increments that the detection reads (its own, not
+  // increments.dt_q of C and the CDF): at least one sample, 0 = increments.dt_q. Over the
+  // 0.006 of increments.dt_q, the steady fall of n_C between Type-I quakes widens the noise
+  // scale until most visible jumps stay under 5 of them (phi 0.622, Sl 0.01, U = 0.1 cm/s:
+  // 9 of 33 jumps seen by eye in strain 0.5); over 0.002 (4 samples there) all 33 are found,
+  // and 0.001 and 0.0005 find 34 (README "Quakes that the detector misses").
+  double dt_q = 0.002;
   double threshold = 5.0;    // in units of the noise scale sigma
   double merge_gap = 0.003;  // strain; default dt_q / 2
   double min_jump = 0.0;     // absolute floor of |dn_C - median| (n_C units); 0 = none
@@ -56,6 +63,7 @@ struct DetectParams {
   static constexpr const char* kSection = "detect";
   template <class Self, class F>
   static void fields(Self& s, F&& f) {
+    f("dt_q", s.dt_q, "1", "strain interval of the increments the detection reads (>= one sample; 0 = increments.dt_q)");
     f("threshold", s.threshold, "1", "jump threshold in units of the noise scale 1.4826 MAD(dn_C)");
     f("merge_gap", s.merge_gap, "1", "strain gap below which same-sign jumps are one event");
     f("min_jump", s.min_jump, "1", "absolute floor of the threshold on |dn_C - median| (0 = none)");

@@ -16,8 +16,9 @@ Analysis analyse_unnamed(const std::string& path, const Options& o, bool with_ev
   const Run& r = a.run;
   a.inc = compute_increments(r.strain, r.n_C, r.rho_EE, o.inc);
   if (with_events) {
-    a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, o.inc, o.det);
-    a.rel = detect_releases(r.strain, r.n_C, r.rho_EE, o.inc, o.det, a.det, o.reg.release_type_sigma);
+    const IncrementParams di = detection_increments(r, o);
+    a.det = detect_events(r.time, r.strain, r.n_C, r.rho_EE, di, o.det);
+    a.rel = detect_releases(r.strain, r.n_C, r.rho_EE, di, o.det, a.det, o.reg.release_type_sigma);
   }
   a.mean_mu = mean(r.mean_mu);
   a.steady = steady_state(r.strain, r.n_C, r.rho_EE, r.shear_stress, o.steady);
@@ -30,6 +31,16 @@ Analysis analyse_unnamed(const std::string& path, const Options& o, bool with_ev
 }
 
 }  // namespace
+
+// The increments the detection reads: detect.dt_q (0: increments.dt_q), at least one sample.
+IncrementParams detection_increments(const Run& r, const Options& o) {
+  IncrementParams di = o.inc;
+  if (o.det.dt_q > 0) {
+    const double step = r.strain.size() > 1 ? strain_sampling(r.strain).step : o.det.dt_q;
+    di.dt_q = std::max(o.det.dt_q, step);
+  }
+  return di;
+}
 
 DataError naming(const std::string& path, const DataError& e) {
   const std::string what = e.what();

@@ -35,6 +35,9 @@ struct Analysis {
 
 // Reads the record at path and analyses it with o's parameters; with_events adds the event
 // detection and the energy releases.
+// The increment parameters of the event detection: o.inc with detect.dt_q (when > 0) as the
+// interval, at least one sample of r.
+IncrementParams detection_increments(const Run& r, const Options& o);
 // A DataError from the analysis of the record at path names that record.
 Analysis analyse(const std::string& path, const Options& o, bool with_events);
 // e's message prefixed with "path: " (unless it starts so already).

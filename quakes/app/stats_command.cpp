@@ -109,7 +109,7 @@ void cmd_stats(const Options& o) {
   if (e_c > 0) b = b_value(s.energy_drop, e_c);
   else b.reason = "no energy of completeness: stats.mc_energy is 0 and the energy drops have no power-law x_min (" +
                   fits[1].reason + ")";
-  const std::vector<SweepPoint> sweep = threshold_sweep(a.run.time, a.run.strain, a.run.n_C, a.run.rho_EE, o.inc, o.det, o.stats);
+  const std::vector<SweepPoint> sweep = threshold_sweep(a.run.time, a.run.strain, a.run.n_C, a.run.rho_EE, detection_increments(a.run, o), o.det, o.stats);
 
   const std::vector<ParamEntry> ps = parameters_of(o, a, true, o.det, o.stats);
   Json j = json_input(a);

@@ -339,3 +339,49 @@ TEST(Releases, SteepDropsAreFoundAndTypedByTheNcChange) {
   EXPECT_EQ(r0.n_without_event, 2u);
   EXPECT_THROW(detect_releases(g, flat, rho, inc, dp, det0, -1.0), InputError);
 }
+
+// The sawtooth of a Type-I quaking state as the paper's box shows it at U = 0.1 cm/s
+// (phi 0.622, Sl 0.01): n_C falls steadily between quakes, then jumps back up within one
+// sample (strain step 5e-4) by 0.1 to 0.35; quakes 0.006 to 0.02 strain apart (12 to 40
+// samples); sample noise 0.005; rho_EE the mirror image. Every jump is a quake by
+// construction. Read over increments.dt_q = 0.006 (12 samples) the falls of different rates
+// fill the increments and widen the noise scale, and 5 noise scales lie above most jumps (in
+// the real run 9 of 33 seen); over detect.dt_q = 0.002 (4 samples) every jump stands out.
+TEST(Detect, SawtoothOfSteadyFallsAndJumpsIsFoundOverTheDetectionInterval) {
+  const std::size_t n = 10000;
+  const double step = 5e-4;
+  std::vector<double> time(n), strain(n), n_C(n), rho(n);
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // in [0, 1): a fixed generator, no library dependence
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ull << 53);
+  };
+  std::size_t jumps = 0, next = 12 + static_cast<std::size_t>(uniform() * 29);
+  double jump = 0.1 + 0.25 * uniform(), level = 5.3, rate = jump / static_cast<double>(next);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == next) {  // a quake: back up by this cycle's fall
+      level += jump;
+      ++jumps;
+      const std::size_t len = 12 + static_cast<std::size_t>(uniform() * 29);
+      next = i + len;
+      jump = 0.1 + 0.25 * uniform();
+      rate = jump / static_cast<double>(len);
+    }
+    level -= rate;
+    strain[i] = step * static_cast<double>(i + 1);
+    time[i] = strain[i] * 100;
+    n_C[i] = level + 0.005 * (2 * uniform() - 1);
+    rho[i] = 5.0 + 16.0 * (5.3 - level);
+  }
+  IncrementParams inc;  // dt_q = 0.006: 12 samples
+  IncrementParams at_detection = inc;
+  at_detection.dt_q = DetectParams{}.dt_q;
+  const DetectResult wide = detect_events(time, strain, n_C, rho, inc, DetectParams{});
+  const DetectResult sharp = detect_events(time, strain, n_C, rho, at_detection, DetectParams{});
+  std::printf("detector on a steady-fall sawtooth: %zu jumps, %zu found over dt_q 0.006, %zu over 0.002\n", jumps,
+              wide.events.size(), sharp.events.size());
+  EXPECT_EQ(sharp.n_type1, sharp.events.size());
+  // events come only from jumps (the falls are all below threshold): every jump found once
+  EXPECT_EQ(sharp.events.size(), jumps);
+  EXPECT_LT(wide.events.size(), jumps / 2) << "the wide interval was expected to miss most jumps (why this option exists)";
+}
