@@ -138,21 +138,25 @@ TEST(Detect, PureNoiseGivesNoEventsAtTheDefaultThreshold) {
   const Case cases[] = {{"white", {20000, 0.01, 0, 0}},
                         {"quantised (step 1/290, sigma 2/290)", {20000, 2.0 / 290, 1.0 / 290, 0}},
                         {"AR(1) 0.9", {20000, 0.01, 0, 0.9}}};
+  // over increments.dt_q (12 samples) and over the detection's own default interval (4)
+  for (const double dt_q : {IncrementParams{}.dt_q, DetectParams{}.dt_q})
   for (const Case& c : cases) {
     std::size_t events = 0, increments = 0;
     double strain = 0;
+    IncrementParams inc;
+    inc.dt_q = dt_q;
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       const synth::Series s = synth::pure_noise(seed, c.spec);
-      const DetectResult r = detect_events(s.time, s.strain, s.n_C, s.rho_EE, IncrementParams{}, DetectParams{});
+      const DetectResult r = detect_events(s.time, s.strain, s.n_C, s.rho_EE, inc, DetectParams{});
       events += r.events.size();
       increments += s.n_C.size() - r.lag;
       strain += s.strain.back() - s.strain.front();
     }
-    std::printf("detector: pure noise %s, threshold 5: %zu events in %zu increments (%.1f strain): false-alarm rate "
-                "%.2e per increment, %.3f per unit strain\n",
-                c.name, events, increments, strain, static_cast<double>(events) / static_cast<double>(increments),
+    std::printf("detector: pure noise %s, dt_q %g, threshold 5: %zu events in %zu increments (%.1f strain): "
+                "false-alarm rate %.2e per increment, %.3f per unit strain\n",
+                c.name, dt_q, events, increments, strain, static_cast<double>(events) / static_cast<double>(increments),
                 static_cast<double>(events) / strain);
-    EXPECT_EQ(events, 0u) << c.name;
+    EXPECT_EQ(events, 0u) << c.name << ", dt_q " << dt_q;
   }
 }
 
