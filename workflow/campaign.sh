@@ -6,6 +6,7 @@
 # done and never rerun; a point cut short resumes from its checkpoint where it still exists.
 #   workflow/campaign.sh workflow/paper-paths.yaml            # run what is left
 #   workflow/campaign.sh workflow/paper-paths.yaml status     # points done / left, core-hours
+#   workflow/campaign.sh workflow/paper-paths.yaml partial    # table and pictures of the points done so far
 #   CORES=2 workflow/campaign.sh workflow/paper-paths.yaml    # two runs at a time
 # Commit the products after each point (git add <products>/points; git commit).
 set -euo pipefail
@@ -13,9 +14,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 config="${1:?usage: campaign.sh CONFIG [status] [snakemake options...]}"
 shift
 sm=(snakemake --snakefile "$root/workflow/Snakefile" --configfile "$config" --rerun-triggers mtime)
-if [ "${1:-}" = status ]; then
+if [ "${1:-}" = status ] || [ "${1:-}" = partial ]; then
+  what="$1"
   shift
-  exec "${sm[@]}" --quiet all --cores 1 --nolock status "$@"
+  exec "${sm[@]}" --quiet all --cores 1 --nolock "$what" "$@"
 fi
 seeds=$("${sm[@]}" --list "$@" 2>/dev/null | grep -E '^seed[0-9]+$' | sort -V || true)
 [ -n "$seeds" ] || { echo "campaign.sh: $config names no products (the key 'products'), nothing to run" >&2; exit 2; }
