@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "quakes/analysis/errors.h"
 
@@ -191,6 +192,29 @@ QuasiStatic quasi_static(std::span<const double> inertia, const SteadyParams& p)
              (q.quasi_static ? "quasi-static (at most " : "OUTSIDE the quasi-static limit (more than ") +
              exact_text(100 * p.inertia_fraction) + " %)";
   return q;
+}
+
+}  // namespace quakes
+
+namespace quakes {
+
+KineticRatio kinetic_ratio(std::span<const double> rho_K, std::span<const double> rho_EE) {
+  if (rho_K.size() != rho_EE.size()) throw DataError("rho_K and rho_EE have different lengths");
+  KineticRatio k;
+  k.n = rho_K.size();
+  if (k.n == 0) return k;
+  std::vector<double> r(k.n);
+  for (std::size_t i = 0; i < k.n; ++i) {
+    r[i] = rho_EE[i] > 0 ? rho_K[i] / rho_EE[i] : std::numeric_limits<double>::infinity();
+    if (std::isfinite(r[i])) k.max_finite = std::max(k.max_finite, r[i]);
+    else ++k.n_infinite;
+  }
+  std::sort(r.begin(), r.end());
+  k.median = median(r);
+  // the 99th percentile as the order statistic at rank ceil(0.99 n) (from 1)
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(k.n)));
+  k.p99 = r[std::max<std::size_t>(rank, 1) - 1];
+  return k;
 }
 
 }  // namespace quakes

@@ -90,4 +90,14 @@ struct QuasiStatic {
 
 QuasiStatic quasi_static(std::span<const double> inertia_number, const SteadyParams& p);
 
+// The kinetic to elastic energy ratio rho_K / rho_EE over the shear samples: a measure of how
+// far a run is from the quasi-static limit that does not need the normal stress (reported
+// beside the inertia number; the verdict is still the inertia number's). A sample with
+// rho_EE <= 0 counts as infinite.
+struct KineticRatio {
+  std::size_t n = 0, n_infinite = 0;
+  double median = 0, p99 = 0, max_finite = 0;
+};
+KineticRatio kinetic_ratio(std::span<const double> rho_K, std::span<const double> rho_EE);
+
 }  // namespace quakes

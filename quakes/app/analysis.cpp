@@ -23,6 +23,7 @@ Analysis analyse_unnamed(const std::string& path, const Options& o, bool with_ev
   a.mean_mu = mean(r.mean_mu);
   a.steady = steady_state(r.strain, r.n_C, r.rho_EE, r.shear_stress, o.steady);
   a.qs = quasi_static(r.inertia_number, o.steady);
+  a.kinetic = kinetic_ratio(r.rho_K, r.rho_EE);
   for (double v : r.inertia_number) {
     if (std::isfinite(v)) a.max_inertia = std::max(a.max_inertia, v);
     else ++a.n_inertia_inf;

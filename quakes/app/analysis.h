@@ -30,6 +30,7 @@ struct Analysis {
   std::size_t n_inertia_inf = 0; // samples with P <= 0
   SteadyResult steady;
   QuasiStatic qs;
+  KineticRatio kinetic;  // rho_K / rho_EE over the shear samples
   ReleaseResult rel;
 };
 

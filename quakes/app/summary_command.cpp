@@ -80,6 +80,8 @@ Json summary_json(const Analysis& a, const Options& o, const RegimeResult& g, co
   j["strain_last"] = a.run.strain.back();
   j["steady"] = steady_json(a.steady);
   j["quasi_static"] = quasi_static_json(a.qs);
+  j["quasi_static"]["kinetic_to_elastic"] = Json{{"median", a.kinetic.median}, {"p99", a.kinetic.p99},
+                                                 {"max_finite", a.kinetic.max_finite}, {"n_infinite", a.kinetic.n_infinite}};
   j["releases"] = json_releases(a);
   j["parameters"] = json_parameters(ps);
   return j;

@@ -49,6 +49,7 @@ Run read_run(const std::string& path) {
   take("inertia_number", r.inertia_number, true);
   take("mean_mu", r.mean_mu);
   take("frac_sliding", r.frac_sliding);
+  take("rho_K", r.rho_K);
   require_finite(r.time, "time");
 
   r.snapshot_steps = reader.snapshot_steps();

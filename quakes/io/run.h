@@ -30,6 +30,7 @@ struct Run {
   std::size_t n_samples_total = 0;  // all stages
   std::vector<std::int64_t> step;   // global step of each shear sample
   std::vector<double> time, strain, n_C, rho_EE, shear_stress, inertia_number, mean_mu, frac_sliding;
+  std::vector<double> rho_K;  // kinetic energy density (Pa)
   std::vector<std::int64_t> snapshot_steps;  // every snapshot of the record, in order
   std::vector<std::int64_t> snapshot_windows;  // their event windows (-1: periodic)
   double box_x = 0, box_y = 0, z0 = 0;       // m

@@ -241,3 +241,21 @@ TEST(Steady, StationaryNoiseIsSteadyFromNearItsStartAndAveragesToTheTrueValue) {
   EXPECT_GE(steady, 36);  // 40 seen
   EXPECT_GE(early, 36);   // 38 seen (the others from 0.7 and 1.35)
 }
+
+// rho_K / rho_EE by hand: ratios 0.01 ... 1.00 (100 samples) and one with rho_EE = 0.
+TEST(KineticRatio, MedianPercentileAndInfiniteByHand) {
+  std::vector<double> k, e;
+  for (int i = 1; i <= 100; ++i) {
+    k.push_back(0.01 * i);
+    e.push_back(1.0);
+  }
+  k.push_back(1.0);
+  e.push_back(0.0);  // no elastic energy: infinite
+  const KineticRatio r = kinetic_ratio(k, e);
+  EXPECT_EQ(r.n, 101u);
+  EXPECT_EQ(r.n_infinite, 1u);
+  EXPECT_DOUBLE_EQ(r.median, 0.51);      // the 51st of 101 sorted values
+  EXPECT_DOUBLE_EQ(r.p99, 1.0);          // rank ceil(99.99) = 100: the largest finite, 1.00
+  EXPECT_DOUBLE_EQ(r.max_finite, 1.0);
+  EXPECT_THROW(kinetic_ratio(k, std::vector<double>(3, 1.0)), DataError);
+}
