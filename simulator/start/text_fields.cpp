@@ -26,14 +26,36 @@ std::vector<std::string> read_lines(const std::string& path) {
   if (!in) {
     throw StartFileError("cannot open '" + path + "' for reading: " + std::strerror(errno));
   }
+  // Read with limits: a start file of 10^6 spheres is about 100 MB with lines of a few hundred
+  // bytes, and a device or pipe that never ends (/dev/zero) must be refused, not read until
+  // memory runs out.
+  constexpr std::size_t kMaxLine = std::size_t{1} << 20, kMaxBytes = std::size_t{1} << 30;
   std::vector<std::string> lines;
   std::string s;
-  while (std::getline(in, s)) {
-    // Files from Windows tools end lines with CR LF; the CR is not part of any value.
-    if (!s.empty() && s.back() == '\r') s.pop_back();
-    lines.push_back(std::move(s));
+  std::size_t total = 0;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    const std::size_t n = static_cast<std::size_t>(in.gcount());
+    total += n;
+    if (total > kMaxBytes) throw StartFileError("'" + path + "' is larger than 1 GiB, the most a start file may be");
+    for (std::size_t k = 0; k < n; ++k) {
+      if (buf[k] != '\n') {
+        s.push_back(buf[k]);
+        if (s.size() > kMaxLine)
+          fail(path, lines.size() + 1, "line longer than 1 MiB (not a text start file?)");
+        continue;
+      }
+      // Files from Windows tools end lines with CR LF; the CR is not part of any value.
+      if (!s.empty() && s.back() == '\r') s.pop_back();
+      lines.push_back(std::move(s));
+      s.clear();
+    }
   }
   if (in.bad()) throw StartFileError("error while reading '" + path + "'");
+  if (!s.empty()) {
+    if (s.back() == '\r') s.pop_back();
+    lines.push_back(std::move(s));
+  }
   return lines;
 }
 

@@ -169,6 +169,8 @@ const std::vector<Case> kCases = {
     {"resume_a_record", "shearsim", {"--resume", "record.h5"}, 3, "record.h5"},
     // shearsim: start files
     {"start_file_missing", "shearsim", {"--config", "tiny.ini", "--start.file=missing.data"}, 3, "missing.data"},
+    {"start_file_endless", "shearsim", {"--config", "tiny.ini", "--start.file=/dev/zero", "--dry-run"}, 3,
+     "longer than 1 MiB"},
     {"start_file_junk", "shearsim", {"--config", "tiny.ini", "--start.file=junk.data"}, 3, "junk.data"},
     {"start_file_sphere_outside_walls", "shearsim", {"--config", "tiny.ini", "--start.file=outside.data"}, 3,
      "outside the walls"},
