@@ -7,8 +7,10 @@ must stay small: 45 points of the paper's paths would be 63 MB in full).
 increments.csv: the increments over dt_q start at every sample, so consecutive rows overlap by
 all but one sample; every lag-th row (lag from increments.json) keeps the non-overlapping ones,
 which are what a scatter plot of drho_EE/mean against dn_C shows. cdf.csv: the empirical CDF
-at every increment; 2001 rows evenly spaced in rank, plus both rows next to 0, keep the curve
-for plotting (the exact CDF(0) and its interval are in summary.json and increments.json).
+at every increment; 2001 rows evenly spaced in rank, every row of the lowest and highest 1 %
+(at least 100 rows each: the tails that a log axis shows down to 1e-4), and both rows next to
+0 keep the curve for plotting (the exact CDF(0) and its interval are in summary.json and
+increments.json).
 Each file gets a comment line saying how it was thinned. Idempotent: a thinned file is kept.
 """
 import json
@@ -49,12 +51,14 @@ def main():
     if not any(line.startswith("# thinned") for line in head) and len(rows) > MAX_CDF_ROWS:
         n = len(rows)
         keep = {round(k * (n - 1) / (MAX_CDF_ROWS - 1)) for k in range(MAX_CDF_ROWS)}
+        tail = max(100, n // 100)
+        keep |= set(range(min(tail, n))) | set(range(max(n - tail, 0), n))
         x = [float(r.split(",")[0]) for r in rows]
         below = [i for i, v in enumerate(x) if v < 0]
         if below:
             keep |= {below[-1], min(below[-1] + 1, n - 1)}
         kept = [rows[i] for i in sorted(keep)]
-        write(cdf, head + [f"# thinned: {len(kept)} of {n} rows, evenly spaced in rank, and both rows next to 0"],
+        write(cdf, head + [f"# thinned: {len(kept)} of {n} rows, evenly spaced in rank, all of the lowest and highest {tail}, and both rows next to 0"],
               cols, kept)
 
 
